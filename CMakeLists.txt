@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(granimpact VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Granular impact toolkit: DEM reference impacts, Poncelet drag laws, calibration, prediction")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GI_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(GI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GI_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+# Warnings for our own targets only (never for the system headers we include).
+add_library(gi_warnings INTERFACE)
+target_compile_options(gi_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${GI_WERROR}>:-Werror>)
+
+# Every dependency is a Debian package found through its CMake config; nothing is downloaded.
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense sunnonlinsolfixedpoint)
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(CLI11 2.1 REQUIRED CONFIG)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
+find_package(fmt 9 REQUIRED CONFIG)
+
+include_directories(${PROJECT_SOURCE_DIR})
+configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_subdirectory(models)
+add_subdirectory(src)
+
+if(GI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  add_subdirectory(tests)
+endif()
+if(FALSE)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,224 @@
+#include "models/depth_space_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "models/exponential_moments.hpp"
+#include "models/quadrature.hpp"
+
+namespace gi::models {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// One h region [begin, end) with a = 2h/m and u(begin) = u_begin.
+struct Region {
+  double begin = 0.0;
+  double end = inf;
+  double a = 0.0;
+  double u_begin = 0.0;
+};
+
+// The projectile's u(z) and u'(z) inside one region.
+class RegionProfile {
+ public:
+  RegionProfile(const PonceletModel& model, const Region& region)
+      : f_(*model.f),
+        two_g_(2.0 * model.gravity),
+        two_over_m_(2.0 / model.mass),
+        r_(region) {}
+
+  // Forward from the region's start: accurate away from a root.
+  double u(double z) const {
+    const double delta = z - r_.begin;
+    if (!(delta > 0.0)) return r_.u_begin;
+    return std::exp(-r_.a * delta) * r_.u_begin + two_g_ * decayed_length(r_.a, delta) -
+           two_over_m_ * f_.decayed_integral(r_.a, r_.begin, z);
+  }
+  // Backward from a root d (u(d) = 0): accurate near the root, where the forward form
+  // subtracts nearly equal numbers.
+  double u_from_root(double z, double d) const {
+    const double delta = d - z;
+    if (!(delta > 0.0)) return 0.0;
+    return std::exp(r_.a * delta) *
+           (two_over_m_ * f_.decayed_integral(r_.a, z, d) - two_g_ * decayed_length(r_.a, delta));
+  }
+  double du(double z, double u_value) const {
+    return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
+  }
+  const Region& region() const { return r_; }
+
+ private:
+  const DepthResistance& f_;
+  double two_g_, two_over_m_;
+  Region r_;
+};
+
+// First root of u in (lo, hi] given u(lo) > 0 >= u(hi): bracket by marching with growing
+// steps from lo (u is unimodal), then Newton safeguarded by bisection.
+double find_stop_depth(const RegionProfile& p, double lo, double hi, long& iterations) {
+  double u_lo = p.u(lo);
+  double step = std::max((hi - lo) * 0x1p-24, std::abs(lo) * 1e-12);
+  for (;;) {
+    const double x = std::min(lo + step, hi);
+    const double ux = x < hi ? p.u(x) : -1.0;
+    ++iterations;
+    if (ux <= 0.0) {
+      hi = x;
+      break;
+    }
+    lo = x;
+    u_lo = ux;
+    step *= 2.0;
+  }
+  double x = hi;
+  // Newton from the bracket end nearer the root by linear interpolation.
+  const double u_hi = p.u(hi);
+  if (u_lo - u_hi > 0.0) x = lo + (hi - lo) * u_lo / (u_lo - u_hi);
+  for (int it = 0; it < 200; ++it) {
+    ++iterations;
+    const double ux = p.u(x);
+    if (ux > 0.0)
+      lo = x;
+    else
+      hi = x;
+    const double slope = p.du(x, ux);
+    double next = slope < 0.0 ? x - ux / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x) ||
+        hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(hi))
+      return next;
+    x = next;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// ∫_{z0}^{z1} dz / sqrt(u) inside one region; `root` is the depth where u vanishes at z1
+// (or NaN when u(z1) > 0).
+double region_time(const RegionProfile& p, double z0, double z1, double root, double rel_tol,
+                   long& evaluations) {
+  const double length = z1 - z0;
+  if (!(length > 0.0)) return 0.0;
+  const bool ends_at_root = !std::isnan(root);
+  auto integrand = [&](double sigma) {
+    const double z = z0 + length * sigma * sigma * (3.0 - 2.0 * sigma);
+    const double u = (ends_at_root && sigma > 0.5) ? p.u_from_root(z, root) : p.u(z);
+    if (!(u > 0.0)) return 0.0;
+    return 6.0 * length * sigma * (1.0 - sigma) / std::sqrt(u);
+  };
+  const auto q = integrate_adaptive(integrand, 0.0, 1.0, rel_tol, 0.0, 128);
+  evaluations += q.evaluations;
+  return q.value;
+}
+
+std::vector<Region> regions_of(const PonceletModel& model, double v0) {
+  std::vector<Region> out;
+  const auto& h = *model.h;
+  for (int i = 0; i < h.region_count(); ++i) {
+    const double begin = h.region_start(i);
+    const double end = i + 1 < h.region_count() ? h.region_start(i + 1) : inf;
+    if (!(end > begin)) continue;  // empty region, e.g. z_s = 0
+    out.push_back({begin, end, 2.0 * h.coefficient(i) / model.mass, 0.0});
+  }
+  out.front().begin = 0.0;
+  out.front().u_begin = v0 * v0;
+  return out;
+}
+
+void require_valid(const PonceletModel& model, double v0, const SolveLimits& limits) {
+  auto errors = model.validate();
+  for (auto& e : limits.validate()) errors.push_back(std::move(e));
+  if (!(std::isfinite(v0) && v0 >= 0.0)) errors.push_back("v0 must be finite and >= 0 (m/s)");
+  if (!errors.empty()) throw std::invalid_argument(errors.front());
+}
+
+}  // namespace
+
+double DepthSpaceSolver::squared_speed(const PonceletModel& model, double v0, double z) {
+  auto regions = regions_of(model, v0);
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    RegionProfile p(model, regions[i]);
+    if (z < regions[i].end || i + 1 == regions.size()) return p.u(z);
+    regions[i + 1].u_begin = p.u(regions[i].end);
+  }
+  return 0.0;
+}
+
+ImpactResult DepthSpaceSolver::solve(const PonceletModel& model, double v0,
+                                     const SolveLimits& limits) const {
+  require_valid(model, v0, limits);
+  ImpactResult result;
+  auto regions = regions_of(model, v0);
+  double time = 0.0;
+
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const RegionProfile p(model, regions[i]);
+    const Region& r = regions[i];
+    const bool last_region = i + 1 == regions.size() || r.end >= limits.max_depth;
+    const double end = std::min(r.end, limits.max_depth);
+
+    // At rest at the region's start and pushed back up: stops there.
+    if (r.u_begin <= 0.0 && p.du(r.begin, 0.0) <= 0.0) {
+      result.depth = r.begin;
+      result.time = time;
+      result.end = ImpactEnd::stopped;
+      return result;
+    }
+
+    const double u_end = p.u(end);
+    ++result.evaluations;
+    const bool stops_here = u_end <= 0.0;
+    const double z_end = stops_here ? find_stop_depth(p, r.begin, end, result.steps) : end;
+    const double dt = region_time(p, r.begin, z_end, stops_here ? z_end : std::nan(""),
+                                  options_.time_rel_tol, result.evaluations);
+
+    if (time + dt > limits.max_time) {
+      // Still moving at t_max: find z with t(z) = t_max by Newton on t, dt/dz = 1/sqrt(u).
+      const double target = limits.max_time - time;
+      double lo = r.begin, hi = z_end, z = r.begin + (z_end - r.begin) * target / dt;
+      for (int it = 0; it < 100; ++it) {
+        const double tz = region_time(p, r.begin, z, std::nan(""), options_.time_rel_tol,
+                                      result.evaluations);
+        const double err = tz - target;
+        (err > 0.0 ? hi : lo) = z;
+        const double u = p.u(z);
+        double next = u > 0.0 ? z - err * std::sqrt(u) : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (std::abs(next - z) <= 1e-15 * std::abs(z) + 1e-300) {
+          z = next;
+          break;
+        }
+        z = next;
+      }
+      result.depth = z;
+      result.time = limits.max_time;
+      result.final_speed = std::sqrt(std::max(0.0, p.u(z)));
+      result.end = ImpactEnd::time_limit;
+      return result;
+    }
+    time += dt;
+
+    if (stops_here) {
+      result.depth = z_end;
+      result.time = time;
+      result.end = ImpactEnd::stopped;
+      return result;
+    }
+    if (last_region) {
+      result.depth = end;
+      result.time = time;
+      result.final_speed = std::sqrt(u_end);
+      result.end = ImpactEnd::depth_limit;
+      return result;
+    }
+    result.switch_times.push_back(time);
+    result.switch_speeds.push_back(std::sqrt(u_end));
+    regions[i + 1].u_begin = u_end;
+  }
+  return result;  // not reached: the last region always returns
+}
+
+}  // namespace gi::models

@@ -1,0 +1,22 @@
+#include "models/forms/two_regime_drag.hpp"
+
+#include <array>
+#include <limits>
+
+namespace gi::models {
+
+namespace {
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr std::array<ParameterSpec, 3> specs = {
+    ParameterSpec{"h1", "kg/m", 0.0, inf, false, "drag coefficient above the switch depth"},
+    ParameterSpec{"h2", "kg/m", 0.0, inf, false, "drag coefficient below the switch depth"},
+    ParameterSpec{"z_s", "m", 0.0, inf, false, "switch depth between the two regimes"}};
+}  // namespace
+
+TwoRegimeDrag::TwoRegimeDrag(double h1, double h2, double switch_depth) : VelocityDrag(3) {
+  set_parameters(std::array{h1, h2, switch_depth});
+}
+
+std::span<const ParameterSpec> TwoRegimeDrag::parameter_specs() const { return specs; }
+
+}  // namespace gi::models

@@ -1,0 +1,123 @@
+// Properties that every registered form must have, checked over the whole registry.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "models/form_registry.hpp"
+
+namespace gi::models {
+namespace {
+
+// Representative valid parameters: each spec's lower bound plus a positive offset.
+std::vector<double> sample_parameters(const ParametricForm& form, double scale) {
+  std::vector<double> values;
+  for (const auto& spec : form.parameter_specs()) values.push_back(spec.lower + scale);
+  return values;
+}
+
+class DepthForms : public ::testing::TestWithParam<std::string_view> {};
+
+TEST_P(DepthForms, ZeroAtSurfaceNonNegativeAndNonDecreasing) {
+  auto f = make_depth_resistance(GetParam());
+  ASSERT_TRUE(f);
+  for (double scale : {0.01, 1.0, 250.0}) {
+    f->set_parameters(sample_parameters(*f, scale));
+    ASSERT_TRUE(f->validate().empty());
+    EXPECT_EQ(f->force(0.0), 0.0);
+    double previous = 0.0;
+    for (double z = 0.0; z <= 1.0; z += 1e-3) {
+      const double value = f->force(z);
+      EXPECT_GE(value, 0.0);
+      EXPECT_GE(value, previous - 1e-15 * std::abs(previous));
+      EXPECT_LE(value, f->limit_force() * (1 + 1e-15));
+      previous = value;
+    }
+  }
+}
+
+TEST_P(DepthForms, SlopeMatchesFiniteDifference) {
+  auto f = make_depth_resistance(GetParam());
+  f->set_parameters(sample_parameters(*f, 0.05));
+  for (double z : {0.003, 0.02, 0.07}) {
+    const double step = 1e-6;
+    const double fd = (f->force(z + step) - f->force(z - step)) / (2 * step);
+    EXPECT_NEAR(f->force_slope(z), fd, 1e-6 * (1.0 + std::abs(fd))) << z;
+  }
+}
+
+TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
+  auto f = make_depth_resistance(GetParam());
+  f->set_parameters(sample_parameters(*f, 0.03));
+  for (double a : {0.0, 0.5, 40.0, 3e3}) {
+    for (auto [z0, z1] : {std::pair{0.0, 0.05}, std::pair{0.012, 0.013}, std::pair{0.02, 0.3}}) {
+      const double closed = f->decayed_integral(a, z0, z1);
+      const double numeric = f->DepthResistance::decayed_integral(a, z0, z1);
+      EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
+          << GetParam() << " a=" << a << " [" << z0 << "," << z1 << "]";
+    }
+  }
+}
+
+TEST_P(DepthForms, ValidateRejectsOutOfRangeAndNonFinite) {
+  auto f = make_depth_resistance(GetParam());
+  const auto specs = f->parameter_specs();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    for (double bad : {specs[i].lower - 1.0, std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::infinity()}) {
+      auto values = sample_parameters(*f, 1.0);
+      values[i] = bad;
+      f->set_parameters(values);
+      const auto errors = f->validate("f.");
+      ASSERT_EQ(errors.size(), 1u) << GetParam() << " " << specs[i].name << " = " << bad;
+      EXPECT_NE(errors[0].find(std::string("f.") + std::string(specs[i].name)), std::string::npos);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, DepthForms, ::testing::ValuesIn(depth_resistance_forms()),
+                         [](const auto& info) { return std::string(info.param); });
+
+class DragForms : public ::testing::TestWithParam<std::string_view> {};
+
+TEST_P(DragForms, RegionsStartAtSurfaceAndIncrease) {
+  auto h = make_velocity_drag(GetParam());
+  ASSERT_TRUE(h);
+  h->set_parameters(sample_parameters(*h, 0.02));
+  ASSERT_TRUE(h->validate().empty());
+  EXPECT_EQ(h->region_start(0), 0.0);
+  for (int i = 1; i < h->region_count(); ++i)
+    EXPECT_GT(h->region_start(i), h->region_start(i - 1));
+  for (int i = 0; i < h->region_count(); ++i) EXPECT_GE(h->coefficient(i), 0.0);
+}
+
+TEST_P(DragForms, ValidateRejectsNegative) {
+  auto h = make_velocity_drag(GetParam());
+  const auto specs = h->parameter_specs();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    auto values = sample_parameters(*h, 1.0);
+    values[i] = -1.0;
+    h->set_parameters(values);
+    EXPECT_EQ(h->validate().size(), 1u);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, DragForms, ::testing::ValuesIn(velocity_drag_forms()),
+                         [](const auto& info) {
+                           std::string name(info.param);
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
+                         });
+
+TEST(Registry, UnknownNamesGiveNullAndTheListNamesAll) {
+  EXPECT_EQ(make_depth_resistance("cubic"), nullptr);
+  EXPECT_EQ(make_velocity_drag("three-regime"), nullptr);
+  EXPECT_EQ(join_names(depth_resistance_forms()), "none, linear, quadratic, exponential");
+  EXPECT_EQ(join_names(velocity_drag_forms()), "constant, two-regime");
+}
+
+}  // namespace
+}  // namespace gi::models
