@@ -16,7 +16,10 @@ option(GI_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 # Warnings for our own targets only (never for the system headers we include).
 add_library(gi_warnings INTERFACE)
-target_compile_options(gi_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${GI_WERROR}>:-Werror>)
+# -Wno-restrict: GCC 12 reports false positives on std::string concatenation at -O2
+# (GCC bug 105329, fixed in GCC 13); Debian 12 ships GCC 12.
+target_compile_options(gi_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${GI_WERROR}>:-Werror>)
 
 # Every dependency is a Debian package found through its CMake config; nothing is downloaded.
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense sunnonlinsolfixedpoint)

@@ -1,0 +1,17 @@
+# src/: the I/O shared by the tools (model files, later scenes and traces) and one folder
+# per tool with its small core and main().
+add_library(gi_io
+  io/input_error.cpp
+  io/atomic_file.cpp
+  io/model_file.cpp
+)
+add_library(gi::io ALIAS gi_io)
+target_include_directories(gi_io PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+target_link_libraries(gi_io PUBLIC gi::models nlohmann_json::nlohmann_json PRIVATE gi_warnings)
+
+add_library(gi_predict predict_depth/prediction.cpp)
+target_link_libraries(gi_predict PUBLIC gi::models PRIVATE gi_warnings fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(predict_depth predict_depth/main.cpp)
+target_link_libraries(predict_depth PRIVATE gi_predict gi::io CLI11::CLI11 fmt::fmt gi_warnings)
+set_target_properties(predict_depth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -10,3 +10,15 @@ add_executable(models_test
 )
 target_link_libraries(models_test PRIVATE gi::models gi_warnings GTest::gtest_main)
 gtest_discover_tests(models_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(io_test io/model_file_test.cpp)
+target_link_libraries(io_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+gtest_discover_tests(io_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(tools_test tools/predict_depth_test.cpp)
+target_link_libraries(tools_test PRIVATE gi::models gi_warnings GTest::gtest_main)
+target_compile_definitions(tools_test PRIVATE
+  GI_PREDICT_DEPTH="$<TARGET_FILE:predict_depth>"
+  GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(tools_test predict_depth)
+gtest_discover_tests(tools_test PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,31 @@
+#pragma once
+// A file that appears under its final name only when complete: written to a temporary name
+// in the same directory and renamed by commit(). Destroyed without commit(), it removes the
+// temporary, so an interrupted run never leaves a file that looks finished.
+
+#include <filesystem>
+#include <fstream>
+
+namespace gi::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  const std::filesystem::path& temporary_path() const { return temporary_; }
+  void commit();  // flush, close, rename; throws InputError naming the file on failure
+
+ private:
+  std::filesystem::path target_, temporary_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+// The temporary name used for `target` (same directory, hidden, with the process id).
+std::filesystem::path temporary_name_for(const std::filesystem::path& target);
+
+}  // namespace gi::io

@@ -1,0 +1,19 @@
+#pragma once
+// Bad input a user can fix: names the source (file or option), the key, the offending value
+// and what is expected, in one line. Only a tool's main() catches it, prints it, and exits 2.
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace gi::io {
+
+class InputError : public std::runtime_error {
+ public:
+  // "<source>: <key> = <value>: <expected>", or "<source>: <key>: <expected>" without a value.
+  InputError(std::string_view source, std::string_view key, std::string_view value,
+             std::string_view expected);
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+}  // namespace gi::io

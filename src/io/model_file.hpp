@@ -1,0 +1,26 @@
+#pragma once
+// The model file shared by poncelet_fit (which writes it) and predict_depth (which reads it):
+//
+//   {"model": {"mass": 0.0509, "g": 9.81,
+//              "h": {"form": "two-regime", "h1": 1.6, "h2": 0.55, "z_s": 0.012},
+//              "f": {"form": "linear", "k": 60.0}}}
+//
+// Schema in docs/model-file.md. Keys beside "model" (fit metadata, candidates) are kept by
+// the writer and ignored by the reader. Every error names the file, the key path and value.
+
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "models/poncelet_model.hpp"
+
+namespace gi::io {
+
+// Throws InputError (bad content) naming `source`; reads {"model": {...}} or a bare model.
+models::PonceletModel parse_model(const nlohmann::json& document, const std::string& source);
+models::PonceletModel read_model_file(const std::filesystem::path& path);
+
+// {"mass": ..., "g": ..., "h": {...}, "f": {...}}: the value of the "model" key.
+nlohmann::json model_to_json(const models::PonceletModel& model);
+
+}  // namespace gi::io

@@ -1,0 +1,207 @@
+// predict_depth: final depth and stopping time of new impacts from a calibrated Poncelet model.
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "generated/version.hpp"
+#include "models/cvode_integrator.hpp"
+#include "models/depth_space_solver.hpp"
+#include "src/io/atomic_file.hpp"
+#include "src/io/input_error.hpp"
+#include "src/io/model_file.hpp"
+#include "src/predict_depth/prediction.hpp"
+
+namespace {
+
+using gi::io::InputError;
+
+std::vector<double> parse_range(const std::string& text) {
+  // start:stop:count, count >= 1 evenly spaced values including both ends.
+  double start = 0, stop = 0;
+  long count = 0;
+  char c1 = 0, c2 = 0;
+  std::string rest;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c%ld", &start, &c1, &stop, &c2, &count) != 5 ||
+      c1 != ':' || c2 != ':')
+    throw InputError("--v0-range", "", text, "expected START:STOP:COUNT, e.g. 1:10:10");
+  if (count < 1 || count > 100000000)
+    throw InputError("--v0-range", "COUNT", std::to_string(count), "must be in [1, 1e8]");
+  std::vector<double> out(static_cast<std::size_t>(count));
+  for (long i = 0; i < count; ++i)
+    out[i] = count == 1 ? start : start + (stop - start) * static_cast<double>(i) / (count - 1);
+  return out;
+}
+
+struct Arguments {
+  std::string model_path;
+  std::vector<double> speeds;
+  std::vector<std::string> ranges;
+  std::vector<double> heights;
+  std::string method = "exact";
+  std::string cvode_method = "adams";
+  double rtol = 1e-10;
+  std::string format = "csv";
+  std::string output;
+  std::string trajectory;
+  int samples = 1000;
+  double z_max = 10.0, t_max = 100.0;
+  std::optional<double> mu, rho_p, rho_g, diameter;
+  int precision = 10;
+};
+
+int run(const Arguments& a) {
+  const auto model = gi::io::read_model_file(a.model_path);
+
+  std::vector<double> speeds = a.speeds;
+  for (const auto& r : a.ranges)
+    for (double v : parse_range(r)) speeds.push_back(v);
+  for (double h : a.heights) {
+    if (!(std::isfinite(h) && h >= 0.0))
+      throw InputError("--drop-height", "", fmt::format("{}", h), "must be a height >= 0 (m)");
+    speeds.push_back(std::sqrt(2.0 * model.gravity * h));
+  }
+  if (speeds.empty())
+    throw InputError("no impact speed given; use --v0 LIST, --v0-range "
+                     "START:STOP:COUNT or --drop-height LIST (see --help)");
+  for (double v : speeds)
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw InputError("--v0", "", fmt::format("{}", v), "speeds must be finite and >= 0 (m/s)");
+
+  gi::predict::PredictOptions options;
+  options.method = a.method == "cvode" ? gi::predict::Method::cvode : gi::predict::Method::exact;
+  options.cvode.method =
+      a.cvode_method == "bdf" ? gi::models::CvodeMethod::bdf : gi::models::CvodeMethod::adams;
+  options.cvode.rel_tol = a.rtol;
+  options.limits = {a.z_max, a.t_max};
+  for (const auto& e : options.limits.validate()) throw InputError("option --" + e);
+  for (const auto& e : options.cvode.validate()) throw InputError("option --" + e);
+
+  const int given = a.mu.has_value() + a.rho_p.has_value() + a.rho_g.has_value() +
+                    a.diameter.has_value();
+  if (given != 0 && given != 4)
+    throw InputError("Uehara's law needs all of --mu, --rho-p, --rho-g and --diameter");
+  if (given == 4) {
+    options.uehara = gi::models::UeharaMaterial{*a.mu, *a.rho_p, *a.rho_g, *a.diameter};
+    for (const auto& e : options.uehara->validate()) throw InputError("option --" + e);
+  }
+
+  const auto rows = gi::predict::predict(model, speeds, options);
+
+  std::size_t unstopped = 0;
+  for (const auto& r : rows) unstopped += !r.result.stopped();
+  if (unstopped)
+    std::cerr << fmt::format(
+        "predict_depth: warning: {} of {} impacts did not stop before z_max = {} m or "
+        "t_max = {} s (column end); their depth and t_stop are where the bound was reached\n",
+        unstopped, rows.size(), a.z_max, a.t_max);
+
+  auto emit = [&](std::ostream& out) {
+    if (a.format == "json")
+      gi::predict::write_json(out, model, rows);
+    else
+      gi::predict::write_csv(out, model, rows, a.precision);
+  };
+  if (a.output.empty() || a.output == "-") {
+    emit(std::cout);
+  } else {
+    gi::io::AtomicFile file(a.output);
+    emit(file.stream());
+    file.commit();
+  }
+
+  if (!a.trajectory.empty()) {
+    if (speeds.size() != 1)
+      throw InputError("--trajectory", "", a.trajectory,
+                       fmt::format("needs exactly one speed, got {}", speeds.size()));
+    const double v0 = speeds.front();
+    gi::models::CvodeIntegrator cvode(options.cvode);
+    const auto end = rows.front().result.time;
+    std::vector<double> times(static_cast<std::size_t>(a.samples));
+    for (int i = 0; i < a.samples; ++i) times[i] = end * 1.05 * i / (a.samples - 1);
+    gi::models::Trajectory trajectory;
+    cvode.integrate(model, v0, options.limits, times, &trajectory);
+    gi::io::AtomicFile file(a.trajectory);
+    gi::predict::write_trajectory_csv(file.stream(), model, v0, trajectory, a.precision);
+    file.commit();
+    std::cerr << fmt::format("predict_depth: trajectory ({} samples) written to {}\n",
+                             trajectory.time.size(), a.trajectory);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "predict_depth: final depth and stopping time of impacts from a Poncelet model\n"
+      "  m z'' = m g - f(z) - h(z) z'|z'|   (z, v positive downward, z = 0 at first contact)\n"
+      "Prints CSV (or JSON) with the columns v0,depth,t_stop,end in SI units; end says\n"
+      "whether the projectile stopped or reached --z-max / --t-max.",
+      "predict_depth"};
+  app.set_version_flag("--version", std::string(gi::version));
+  Arguments a;
+  app.add_option("model", a.model_path,
+                 "model file (JSON, {\"model\": {...}} as written by poncelet_fit; "
+                 "schema in docs/model-file.md)")
+      ->required();
+  app.add_option("--v0", a.speeds, "impact speeds, m/s (comma-separated list)")->delimiter(',');
+  app.add_option("--v0-range", a.ranges, "START:STOP:COUNT evenly spaced speeds, m/s");
+  app.add_option("--drop-height", a.heights,
+                 "free-fall heights above the surface, m (v0 = sqrt(2 g H))")
+      ->delimiter(',');
+  app.add_option("--method", a.method, "exact (depth-space closed forms/quadrature) or cvode")
+      ->check(CLI::IsMember({"exact", "cvode"}))
+      ->capture_default_str();
+  app.add_option("--cvode-method", a.cvode_method, "adams or bdf (with --method cvode)")
+      ->check(CLI::IsMember({"adams", "bdf"}))
+      ->capture_default_str();
+  app.add_option("--rtol", a.rtol, "CVODE relative tolerance")->capture_default_str();
+  app.add_option("--z-max", a.z_max, "depth bound for models that never stop, m")
+      ->capture_default_str();
+  app.add_option("--t-max", a.t_max, "time bound for models that never stop, s")
+      ->capture_default_str();
+  app.add_option("--format", a.format, "csv or json")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->capture_default_str();
+  app.add_option("-o,--output", a.output, "write the table here instead of stdout");
+  app.add_option("--precision", a.precision, "significant digits in CSV")
+      ->check(CLI::Range(1, 17))
+      ->capture_default_str();
+  app.add_option("--trajectory", a.trajectory,
+                 "write t,z,v,F of the (single) impact to this CSV file (CVODE dense output)");
+  app.add_option("--samples", a.samples, "samples in --trajectory, up to 1.05 t_stop")
+      ->check(CLI::Range(2, 10000000))
+      ->capture_default_str();
+  auto* uehara = app.add_option_group("Uehara's law", "all four add the column uehara_depth");
+  uehara->add_option("--mu", a.mu, "grain friction coefficient");
+  uehara->add_option("--rho-p", a.rho_p, "projectile density, kg/m^3");
+  uehara->add_option("--rho-g", a.rho_g, "grain density, kg/m^3");
+  uehara->add_option("--diameter", a.diameter, "projectile diameter, m");
+  app.footer(
+      "Example:\n  predict_depth data/models/example-two-regime.json --v0-range 1:10:10\n"
+      "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0; bad options exit 2
+  }
+  try {
+    return run(a);
+  } catch (const InputError& e) {
+    std::cerr << "predict_depth: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "predict_depth: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "predict_depth: numerical failure: " << e.what() << '\n';
+    return 3;
+  }
+}

@@ -1,0 +1,187 @@
+// predict_depth end to end, on the model files in data/models/.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "models/closed_forms.hpp"
+#include "tests/tools/run_tool.hpp"
+
+namespace gi::testing {
+namespace {
+
+const std::filesystem::path tool = GI_PREDICT_DEPTH;
+const std::filesystem::path data = GI_DATA_DIR;
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(PredictDepth, TableHasHeaderAndFiniteValuesForEveryExample) {
+  for (const auto& name : {"example-two-regime.json", "example-katsuragi-durian.json",
+                           "example-exponential.json"}) {
+    const auto r = run_tool(quoted(tool) + " " + quoted(data / "models" / name) + " --v0-range 1:10:10");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto rows = parse_csv(r.out);
+    ASSERT_EQ(rows.size(), 11u);
+    EXPECT_EQ(rows[0][0], "v0");
+    EXPECT_EQ(rows[0][1], "depth");
+    EXPECT_EQ(rows[0][2], "t_stop");
+    double previous_depth = 0.0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const double depth = std::stod(rows[i][1]), t = std::stod(rows[i][2]);
+      EXPECT_TRUE(std::isfinite(depth) && std::isfinite(t) && depth > 0 && t > 0);
+      EXPECT_GT(depth, previous_depth);  // faster impacts go deeper
+      EXPECT_EQ(rows[i][3], "stopped");
+      previous_depth = depth;
+    }
+    EXPECT_EQ(r.out.find("nan"), std::string::npos);
+  }
+}
+
+TEST(PredictDepth, KatsuragiDurianFileGivesTheLambertWDepthBothWays) {
+  // example-katsuragi-durian.json: m = 0.0509 kg, d1 = 0.06 m (h = m/d1), k = 60 N/m.
+  const double m = 0.0509, h = m / 0.06, k = 60.0;
+  for (const char* method : {"exact", "cvode"}) {
+    const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-katsuragi-durian.json") +
+                            " --v0 0.5,4,12 --precision 17 --rtol 1e-11 --method " + method);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto rows = parse_csv(r.out);
+    ASSERT_EQ(rows.size(), 4u);
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const double v0 = std::stod(rows[i][0]);
+      const double d = models::katsuragi_durian_depth(m, 9.81, h, k, v0);
+      EXPECT_NEAR(std::stod(rows[i][1]), d, 1e-8 * d) << method << " v0 = " << v0;
+    }
+  }
+}
+
+TEST(PredictDepth, UeharaColumnAndDropHeights) {
+  const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-two-regime.json") +
+                          " --drop-height 0.05,0.2 --mu 0.45 --rho-p 1520 --rho-g 1520 --diameter 0.04");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].back(), "uehara_depth");
+  EXPECT_NEAR(std::stod(rows[1][0]), std::sqrt(2 * 9.81 * 0.05), 1e-9);
+  // The Uehara column satisfies its own law: d = A (v0^2/2g + d)^(1/3).
+  const double A = 0.14 / 0.45 * std::cbrt(0.04 * 0.04);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double v0 = std::stod(rows[i][0]), d = std::stod(rows[i].back());
+    EXPECT_NEAR(d, A * std::cbrt(v0 * v0 / (2 * 9.81) + d), 1e-8);
+  }
+}
+
+TEST(PredictDepth, JsonFormatAndTrajectoryFile) {
+  const auto trajectory = std::filesystem::temp_directory_path() / "gi_predict_trajectory.csv";
+  std::filesystem::remove(trajectory);
+  const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-exponential.json") +
+                          " --v0 5 --format json --trajectory " + quoted(trajectory) + " --samples 50");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"rows\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"t_stop\""), std::string::npos);
+  std::ifstream in(trajectory);
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("# mass=0.0509"), std::string::npos);
+  const auto rows = parse_csv(s.str());
+  ASSERT_EQ(rows.size(), 51u);
+  EXPECT_EQ(rows[0][0], "t");
+  EXPECT_EQ(std::stod(rows[1][1]), 0.0);
+  EXPECT_EQ(std::stod(rows.back()[2]), 0.0);  // at rest at the end
+  std::filesystem::remove(trajectory);
+}
+
+TEST(PredictDepth, ModelThatNeverStopsEndsAtTheBoundAndSaysSo) {
+  const auto file = std::filesystem::temp_directory_path() / "gi_never_stops.json";
+  std::ofstream(file) << R"({"model": {"mass": 0.05, "h": {"form": "constant", "h": 1.0},
+                                     "f": {"form": "none"}}})";
+  const auto r = run_tool(quoted(tool) + " " + quoted(file) + " --v0 1,2 --z-max 0.5");
+  ASSERT_EQ(r.status, 0);
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][3], "z_max");
+  EXPECT_EQ(std::stod(rows[1][1]), 0.5);
+  EXPECT_NE(r.err.find("did not stop"), std::string::npos);
+  std::filesystem::remove(file);
+}
+
+struct BadFile {
+  const char* file;
+  const char* must_mention;
+};
+
+class PredictDepthRejects : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(PredictDepthRejects, WithOneLineNamingFileAndKey) {
+  const auto path = data / "models/invalid" / GetParam().file;
+  const auto r = run_tool(quoted(tool) + " " + quoted(path) + " --v0 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().file), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, PredictDepthRejects,
+    ::testing::Values(BadFile{"unknown-h-form.json", "expected one of: constant, two-regime"},
+                      BadFile{"unknown-f-form.json", "none, linear, quadratic, exponential"},
+                      BadFile{"negative-mass.json", "model.mass = -0.0509"},
+                      BadFile{"negative-h2.json", "model.h.h2 = -0.55: must be >= 0"},
+                      BadFile{"unknown-key.json", "model.f.K"},
+                      BadFile{"missing-z_s.json", "model.h.z_s: missing"},
+                      BadFile{"zero-lambda.json", "model.f.lambda = 0: must be > 0"},
+                      BadFile{"string-number.json", "model.h.h = \"1.0\": expected a number"},
+                      BadFile{"both-h-and-d1.json", "either h or d1"},
+                      BadFile{"not-json.json", "not valid JSON"},
+                      BadFile{"missing-f.json", "f: missing"},
+                      BadFile{"does-not-exist.json", "cannot open"}),
+    [](const auto& info) {
+      std::string n = info.param.file;
+      for (char& c : n)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return n;
+    });
+
+TEST(PredictDepth, BadOptionsExitTwoWithAMessage) {
+  const auto model = quoted(data / "models/example-two-regime.json");
+  for (const std::string args : {" --v0 -1", " --v0 abc", " --v0-range 1:2", " ", " --v0 1 --method rk4",
+                                 " --v0 1 --mu 0.4", " --v0 1 --z-max -2"}) {
+    const auto r = run_tool(quoted(tool) + " " + model + args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  const auto help = run_tool(quoted(tool) + " --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--v0-range"), std::string::npos);
+}
+
+TEST(PredictDepth, FailedOutputLeavesNoFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "gi_no_such_dir";
+  std::filesystem::remove_all(dir);
+  const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-two-regime.json") +
+                          " --v0 1 -o " + quoted(dir / "table.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+}  // namespace
+}  // namespace gi::testing
