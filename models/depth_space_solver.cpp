@@ -50,6 +50,7 @@ class RegionProfile {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
   }
   const Region& region() const { return r_; }
+  double gravity() const { return 0.5 * two_g_; }
 
  private:
   const DepthResistance& f_;
@@ -57,41 +58,60 @@ class RegionProfile {
   Region r_;
 };
 
-// First root of u in (lo, hi] given u(lo) > 0 >= u(hi): bracket by marching with growing
-// steps from lo (u is unimodal), then Newton safeguarded by bisection.
+// First root of u in (lo, hi] given u(lo) > 0 >= u(hi).
+// Search: while u still rises (u' >= 0) step forward with growing steps; once it falls, take
+// Newton steps from the left. The first point with u <= 0 closes the bracket.
+// Polish: Newton safeguarded by bisection inside the bracket (rtsafe).
 double find_stop_depth(const RegionProfile& p, double lo, double hi, long& iterations) {
-  double u_lo = p.u(lo);
-  double step = std::max((hi - lo) * 0x1p-24, std::abs(lo) * 1e-12);
-  for (;;) {
-    const double x = std::min(lo + step, hi);
-    const double ux = x < hi ? p.u(x) : -1.0;
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  double x = lo, ux = p.u(lo);
+  // First forward step: a twentieth of the free-fall distance that doubles u (v^2 / 2g).
+  double step = std::max((hi - lo) * 0x1p-30, std::min(0.25 * (hi - lo), 0.05 * ux / p.gravity()));
+  // Bracketing phase: Newton from the left while it makes progress (it cannot overshoot where u
+  // is convex, and an overshoot where u is concave just closes the bracket), doubling forward
+  // steps while u still grows. Bounded: whatever is left is polished by rtsafe below.
+  for (int it = 0; it < 64; ++it) {
     ++iterations;
-    if (ux <= 0.0) {
-      hi = x;
+    const double slope = p.du(x, ux);
+    double next = slope < 0.0 ? x - ux / slope : x + step;
+    if (slope >= 0.0) step *= 2.0;
+    if (!(next < hi)) break;   // the bracket is [x, hi]
+    if (!(next > x)) break;    // no progress at this resolution
+    const double un = p.u(next);
+    if (un == 0.0) return next;
+    if (un < 0.0) {
+      hi = next;
       break;
     }
-    lo = x;
-    u_lo = ux;
-    step *= 2.0;
+    x = next;
+    ux = un;
   }
-  double x = hi;
-  // Newton from the bracket end nearer the root by linear interpolation.
-  const double u_hi = p.u(hi);
-  if (u_lo - u_hi > 0.0) x = lo + (hi - lo) * u_lo / (u_lo - u_hi);
+  lo = x;
+  // rtsafe on [lo, hi] with u(lo) > 0 >= u(hi), from the left end where u is already known.
+  double z = lo, uz = ux;
+  double dz_old = hi - lo, dz = dz_old;
   for (int it = 0; it < 200; ++it) {
     ++iterations;
-    const double ux = p.u(x);
-    if (ux > 0.0)
-      lo = x;
+    const double slope = p.du(z, uz);
+    const bool newton_ok = slope < 0.0 && ((z - hi) * slope - uz) * ((z - lo) * slope - uz) < 0.0 &&
+                           std::abs(2.0 * uz) < std::abs(dz_old * slope);
+    dz_old = dz;
+    if (newton_ok) {
+      dz = uz / slope;
+      z -= dz;
+    } else {
+      dz = 0.5 * (hi - lo);
+      z = lo + dz;
+    }
+    if (std::abs(dz) <= 2.0 * eps * std::abs(z)) return z;
+    uz = p.u(z);
+    if (uz > 0.0)
+      lo = z;
+    else if (uz < 0.0)
+      hi = z;
     else
-      hi = x;
-    const double slope = p.du(x, ux);
-    double next = slope < 0.0 ? x - ux / slope : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x) ||
-        hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(hi))
-      return next;
-    x = next;
+      return z;
+    if (hi - lo <= 2.0 * eps * std::abs(hi)) return 0.5 * (lo + hi);
   }
   return 0.5 * (lo + hi);
 }

@@ -1,34 +1,64 @@
 #pragma once
 // Moments of the exponential kernel, eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0, 1, 2 and
-// x >= 0, evaluated without cancellation (series for small x, recurrence for large x).
-// The depth-space solver builds its closed forms from them.
+// x >= 0, evaluated without cancellation: a Taylor polynomial (Horner, precomputed
+// coefficients) below x = 1, the upward recurrence above, where it is stable. They are the
+// building blocks of the depth-space solver's closed forms, so they must be cheap.
 
 #include <array>
 #include <cmath>
 
 namespace gi::models {
 
-inline std::array<double, 3> exponential_moments(double x) {
-  if (x < 1.0) {
-    // eps_n(x) = sum_k (-x)^k / (k! (n + k + 1)); 22 terms reach 1e-21 at x = 1.
-    std::array<double, 3> eps{0.0, 0.0, 0.0};
-    double term = 1.0;  // (-x)^k / k!
-    for (int k = 0; k < 22; ++k) {
-      for (int n = 0; n < 3; ++n) eps[n] += term / static_cast<double>(n + k + 1);
-      term *= -x / static_cast<double>(k + 1);
+namespace detail {
+// c[n][k] = (-1)^k / (k! (n + k + 1)): eps_n(x) = sum_k c[n][k] x^k. 20 terms reach 1e-20
+// at x = 1.
+consteval std::array<std::array<double, 20>, 3> moment_series() {
+  std::array<std::array<double, 20>, 3> c{};
+  for (int n = 0; n < 3; ++n) {
+    double factorial = 1.0;
+    for (int k = 0; k < 20; ++k) {
+      if (k > 0) factorial *= k;
+      c[n][k] = ((k % 2) ? -1.0 : 1.0) / (factorial * (n + k + 1));
     }
-    return eps;
+  }
+  return c;
+}
+inline constexpr auto moment_coefficients = moment_series();
+
+template <int Terms>
+inline double horner(const std::array<double, 20>& c, double x) {
+  double s = c[Terms - 1];
+  for (int k = Terms - 2; k >= 0; --k) s = s * x + c[k];
+  return s;
+}
+}  // namespace detail
+
+struct ExponentialMoments {
+  double eps0, eps1, eps2;
+};
+
+inline ExponentialMoments exponential_moments(double x) {
+  using detail::horner;
+  using detail::moment_coefficients;
+  if (x < 0.125) {  // 11 terms: 0.125^11 / 11! < 1e-18
+    return {horner<11>(moment_coefficients[0], x), horner<11>(moment_coefficients[1], x),
+            horner<11>(moment_coefficients[2], x)};
+  }
+  if (x < 1.0) {
+    return {horner<20>(moment_coefficients[0], x), horner<20>(moment_coefficients[1], x),
+            horner<20>(moment_coefficients[2], x)};
   }
   const double e = std::exp(-x);
-  const double eps0 = -std::expm1(-x) / x;
+  const double eps0 = (1.0 - e) / x;  // no cancellation: e <= 1/e here
   const double eps1 = (eps0 - e) / x;
   const double eps2 = (2.0 * eps1 - e) / x;
   return {eps0, eps1, eps2};
 }
 
-// ∫_0^Δ e^{-a r} dr = Δ eps_0(aΔ), exact also for a = 0.
+// ∫_0^Δ e^{-a r} dr, exact also for a = 0.
 inline double decayed_length(double a, double delta) {
-  return delta * exponential_moments(a * delta)[0];
+  const double x = a * delta;
+  return x > 0.0 ? -std::expm1(-x) / a : delta;
 }
 
 }  // namespace gi::models

@@ -9,11 +9,11 @@ add_executable(models_test
   models/solver_agreement_test.cpp
 )
 target_link_libraries(models_test PRIVATE gi::models gi_warnings GTest::gtest_main)
-gtest_discover_tests(models_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(models_test PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 add_executable(io_test io/model_file_test.cpp)
 target_link_libraries(io_test PRIVATE gi::io gi_warnings GTest::gtest_main)
-gtest_discover_tests(io_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(io_test PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 add_executable(tools_test tools/predict_depth_test.cpp)
 target_link_libraries(tools_test PRIVATE gi::models gi_warnings GTest::gtest_main)
@@ -21,4 +21,4 @@ target_compile_definitions(tools_test PRIVATE
   GI_PREDICT_DEPTH="$<TARGET_FILE:predict_depth>"
   GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(tools_test predict_depth)
-gtest_discover_tests(tools_test PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(tools_test PROPERTIES LABELS tools TIMEOUT 300 DISCOVERY_TIMEOUT 60)

@@ -24,7 +24,7 @@ double LinearResistance::decayed_integral(double a, double z0, double z1) const 
   const double delta = z1 - z0;
   if (!(delta > 0.0)) return 0.0;
   const auto eps = exponential_moments(a * delta);
-  return k() * delta * (z0 * eps[0] + delta * (eps[0] - eps[1]));
+  return k() * delta * (z0 * eps.eps0 + delta * (eps.eps0 - eps.eps1));
 }
 
 }  // namespace gi::models

@@ -48,11 +48,12 @@ TEST_P(Speeds, ConstantResistancePoncelet) {
   const double t = constant_resistance_time(mass, g, h, f0, v0);
   const auto exact = DepthSpaceSolver().solve(model, v0);
   ASSERT_TRUE(exact.stopped());
-  EXPECT_NEAR(exact.depth, d, 1e-12 * d);
-  EXPECT_NEAR(exact.time, t, 1e-11 * t);
+  // v0 = 0 stops at once (d = t = 0): there the bounds are absolute.
+  EXPECT_NEAR(exact.depth, d, 1e-12 * d + 1e-15);
+  EXPECT_NEAR(exact.time, t, 1e-11 * t + 1e-12);
   CvodeIntegrator cvode(CvodeOptions{.rel_tol = 1e-11});
   const auto numeric = cvode.integrate(model, v0);
-  // v0 = 0 stops at once (d = t = 0): there the bound is absolute.
+  // As above stops at once (d = t = 0): there the bound is absolute.
   EXPECT_NEAR(numeric.depth, d, 1e-8 * d + 1e-15);
   EXPECT_NEAR(numeric.time, t, 1e-8 * t + 1e-12);
 }

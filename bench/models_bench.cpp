@@ -1,0 +1,107 @@
+// Work-precision of the Poncelet solvers: CVODE (Adams, BDF) over rtol 1e-3 ... 1e-12 against
+// the depth-space exact path, and the cost of one exact query per form combination.
+// Run: scripts/run-bench (prints the command, the machine and the table).
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "models/cvode_integrator.hpp"
+#include "models/depth_space_solver.hpp"
+#include "models/form_registry.hpp"
+#include "models/forms/linear_resistance.hpp"
+#include "models/forms/two_regime_drag.hpp"
+
+using namespace gi::models;
+using clock_type = std::chrono::steady_clock;
+
+namespace {
+
+// Seconds per call of fn, repeated until at least `min_seconds` have passed.
+template <class Fn>
+double time_per_call(Fn&& fn, double min_seconds = 0.3) {
+  long calls = 0;
+  const auto start = clock_type::now();
+  double elapsed = 0.0;
+  do {
+    for (int i = 0; i < 16; ++i) fn();
+    calls += 16;
+    elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
+  } while (elapsed < min_seconds);
+  return elapsed / calls;
+}
+
+PonceletModel paper_like(std::string_view h_form, std::string_view f_form) {
+  auto h = make_velocity_drag(h_form);
+  if (h_form == "constant") h->set_parameter("h", 0.6);
+  if (h_form == "two-regime") h->set_parameters(std::vector{1.6, 0.55, 0.012});
+  auto f = make_depth_resistance(f_form);
+  if (f_form == "linear") f->set_parameter("k", 60.0);
+  if (f_form == "quadratic") f->set_parameter("k", 4000.0);
+  if (f_form == "exponential") f->set_parameters(std::vector{3.0, 0.02});
+  return PonceletModel(0.0509, 9.81, std::move(h), std::move(f));
+}
+
+}  // namespace
+
+int main() {
+  const std::vector<double> speeds = {1.0, 2.0, 5.0, 10.0};
+  const auto model = paper_like("two-regime", "linear");
+  const DepthSpaceSolver exact;
+
+  fmt::print("## CVODE work-precision: two-regime h (1.6, 0.55 kg/m, z_s = 12 mm), f = 60 z N,\n");
+  fmt::print("## m = 0.0509 kg, v0 = 1, 2, 5, 10 m/s; error = max relative error vs the exact path\n\n");
+  fmt::print("| method | rtol | steps | max rel. error d | max rel. error t_stop | µs / trajectory |\n");
+  fmt::print("| --- | --- | --- | --- | --- | --- |\n");
+  std::vector<ImpactResult> reference;
+  for (double v0 : speeds) reference.push_back(exact.solve(model, v0));
+  for (auto method : {CvodeMethod::adams, CvodeMethod::bdf}) {
+    for (int e = 3; e <= 12; ++e) {
+      const double rtol = std::pow(10.0, -e);
+      CvodeIntegrator cvode(CvodeOptions{.method = method, .rel_tol = rtol});
+      double err_d = 0.0, err_t = 0.0;
+      long steps = 0;
+      for (std::size_t i = 0; i < speeds.size(); ++i) {
+        const auto r = cvode.integrate(model, speeds[i]);
+        err_d = std::max(err_d, std::abs(r.depth / reference[i].depth - 1.0));
+        err_t = std::max(err_t, std::abs(r.time / reference[i].time - 1.0));
+        steps += r.steps;
+      }
+      std::size_t k = 0;
+      const double seconds = time_per_call([&] {
+        volatile double sink = cvode.integrate(model, speeds[k++ % speeds.size()]).depth;
+        (void)sink;
+      });
+      fmt::print("| {} | 1e-{:02d} | {:.0f} | {:.1e} | {:.1e} | {:.1f} |\n",
+                 method == CvodeMethod::adams ? "Adams" : "BDF", e,
+                 static_cast<double>(steps) / speeds.size(), err_d, err_t, seconds * 1e6);
+    }
+  }
+
+  fmt::print("\n## Exact depth-space path: time per query (depth and t_stop), v0 cycling 1..10 m/s\n\n");
+  fmt::print("| h | f | µs / query | agreement with CVODE rtol 1e-12 (max rel. d, t) |\n");
+  fmt::print("| --- | --- | --- | --- |\n");
+  for (auto h : velocity_drag_forms()) {
+    for (auto f : depth_resistance_forms()) {
+      const auto m = paper_like(h, f);
+      const SolveLimits limits{.max_depth = 0.5, .max_time = 2.0};
+      CvodeIntegrator tight(CvodeOptions{.rel_tol = 1e-12});
+      double err_d = 0.0, err_t = 0.0;
+      for (double v0 : speeds) {
+        const auto a = exact.solve(m, v0, limits), b = tight.integrate(m, v0, limits);
+        err_d = std::max(err_d, std::abs(b.depth / a.depth - 1.0));
+        err_t = std::max(err_t, std::abs(b.time / a.time - 1.0));
+      }
+      int k = 0;
+      const double seconds = time_per_call([&] {
+        volatile double sink = exact.solve(m, 1.0 + (k++ % 10), limits).depth;
+        (void)sink;
+      });
+      fmt::print("| {} | {} | {:.2f} | {:.1e}, {:.1e} |\n", h, f, seconds * 1e6, err_d, err_t);
+    }
+  }
+  return 0;
+}
