@@ -23,7 +23,7 @@
 namespace gi::models {
 
 struct DepthSpaceOptions {
-  double time_rel_tol = 1e-13;  // relative tolerance of the t(z) quadrature
+  double time_rel_tol = 1e-11;  // relative tolerance of the t(z) quadrature
 };
 
 class DepthSpaceSolver {
