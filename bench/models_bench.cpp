@@ -53,8 +53,10 @@ int main() {
   const DepthSpaceSolver exact;
 
   fmt::print("## CVODE work-precision: two-regime h (1.6, 0.55 kg/m, z_s = 12 mm), f = 60 z N,\n");
-  fmt::print("## m = 0.0509 kg, v0 = 1, 2, 5, 10 m/s; error = max relative error vs the exact path\n\n");
-  fmt::print("| method | rtol | steps | max rel. error d | max rel. error t_stop | µs / trajectory |\n");
+  fmt::print(
+      "## m = 0.0509 kg, v0 = 1, 2, 5, 10 m/s; error = max relative error vs the exact path\n\n");
+  fmt::print(
+      "| method | rtol | steps | max rel. error d | max rel. error t_stop | µs / trajectory |\n");
   fmt::print("| --- | --- | --- | --- | --- | --- |\n");
   std::vector<ImpactResult> reference;
   for (double v0 : speeds) reference.push_back(exact.solve(model, v0));
@@ -81,7 +83,8 @@ int main() {
     }
   }
 
-  fmt::print("\n## Exact depth-space path: time per query (depth and t_stop), v0 cycling 1..10 m/s\n\n");
+  fmt::print(
+      "\n## Exact depth-space path: time per query (depth and t_stop), v0 cycling 1..10 m/s\n\n");
   fmt::print("| h | f | µs / query | agreement with CVODE rtol 1e-12 (max rel. d, t) |\n");
   fmt::print("| --- | --- | --- | --- |\n");
   for (auto h : velocity_drag_forms()) {

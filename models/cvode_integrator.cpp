@@ -75,9 +75,9 @@ int jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vecto
 int roots(sunrealtype, N_Vector y, sunrealtype* g, void* user) {
   auto* d = static_cast<CallbackData*>(user);
   const double* s = N_VGetArrayPointer(y);
-  g[0] = s[1];                                                       // v = 0: at rest
+  g[0] = s[1];                                                          // v = 0: at rest
   g[1] = std::isinf(d->next_boundary) ? 1.0 : s[0] - d->next_boundary;  // regime switch
-  g[2] = s[0] - d->max_depth;                                        // z_max
+  g[2] = s[0] - d->max_depth;                                           // z_max
   return 0;
 }
 
@@ -131,8 +131,7 @@ struct CvodeIntegrator::Impl {
         check(CVodeSetLinearSolver(mem, linear_solver, matrix), "CVodeSetLinearSolver");
         check(CVodeSetJacFn(mem, jacobian), "CVodeSetJacFn");
       } else {
-        nonlinear_solver =
-            check_ptr(SUNNonlinSol_FixedPoint(y, 0, ctx), "SUNNonlinSol_FixedPoint");
+        nonlinear_solver = check_ptr(SUNNonlinSol_FixedPoint(y, 0, ctx), "SUNNonlinSol_FixedPoint");
         check(CVodeSetNonlinearSolver(mem, nonlinear_solver), "CVodeSetNonlinearSolver");
       }
       check(CVodeRootInit(mem, 3, roots), "CVodeRootInit");
@@ -198,9 +197,8 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
   d.region = h.region_at(0.0);
   d.max_depth = limits.max_depth;
   auto set_boundary = [&] {
-    d.next_boundary = d.region + 1 < h.region_count()
-                          ? h.region_start(d.region + 1)
-                          : std::numeric_limits<double>::infinity();
+    d.next_boundary = d.region + 1 < h.region_count() ? h.region_start(d.region + 1)
+                                                      : std::numeric_limits<double>::infinity();
   };
   set_boundary();
 
@@ -229,8 +227,8 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
   long steps_before_call = 0;
   for (;;) {
     record_due();
-    double tout = (samples && next < times.size()) ? std::min(times[next], limits.max_time)
-                                                   : limits.max_time;
+    double tout =
+        (samples && next < times.size()) ? std::min(times[next], limits.max_time) : limits.max_time;
     if (tout <= t) tout = limits.max_time;  // samples beyond t_max are not produced
     const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
     s.throw_if_failed(flag, "CVode", t);

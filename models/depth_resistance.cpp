@@ -8,8 +8,8 @@ namespace gi::models {
 
 double DepthResistance::decayed_integral(double a, double z0, double z1) const {
   if (!(z1 > z0)) return 0.0;
-  const auto r = integrate_adaptive(
-      [&](double s) { return std::exp(-a * (z1 - s)) * force(s); }, z0, z1, 1e-14, 0.0, 128);
+  const auto r = integrate_adaptive([&](double s) { return std::exp(-a * (z1 - s)) * force(s); },
+                                    z0, z1, 1e-14, 0.0, 128);
   return r.value;
 }
 

@@ -26,10 +26,7 @@ struct Region {
 class RegionProfile {
  public:
   RegionProfile(const PonceletModel& model, const Region& region)
-      : f_(*model.f),
-        two_g_(2.0 * model.gravity),
-        two_over_m_(2.0 / model.mass),
-        r_(region) {}
+      : f_(*model.f), two_g_(2.0 * model.gravity), two_over_m_(2.0 / model.mass), r_(region) {}
 
   // Forward from the region's start: accurate away from a root.
   double u(double z) const {
@@ -75,8 +72,8 @@ double find_stop_depth(const RegionProfile& p, double lo, double hi, long& itera
     const double slope = p.du(x, ux);
     double next = slope < 0.0 ? x - ux / slope : x + step;
     if (slope >= 0.0) step *= 2.0;
-    if (!(next < hi)) break;   // the bracket is [x, hi]
-    if (!(next > x)) break;    // no progress at this resolution
+    if (!(next < hi)) break;  // the bracket is [x, hi]
+    if (!(next > x)) break;   // no progress at this resolution
     const double un = p.u(next);
     if (un == 0.0) return next;
     if (un < 0.0) {
@@ -200,8 +197,8 @@ ImpactResult DepthSpaceSolver::solve(const PonceletModel& model, double v0,
       const double target = limits.max_time - time;
       double lo = r.begin, hi = z_end, z = r.begin + (z_end - r.begin) * target / dt;
       for (int it = 0; it < 100; ++it) {
-        const double tz = region_time(p, r.begin, z, std::nan(""), options_.time_rel_tol,
-                                      result.evaluations);
+        const double tz =
+            region_time(p, r.begin, z, std::nan(""), options_.time_rel_tol, result.evaluations);
         const double err = tz - target;
         (err > 0.0 ? hi : lo) = z;
         const double u = p.u(z);

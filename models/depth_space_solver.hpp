@@ -7,7 +7,8 @@
 //
 // so that in a region starting at z_b with u(z_b) = U
 //
-//     u(z) = e^{-a (z - z_b)} U + 2 g ∫_0^{z-z_b} e^{-a r} dr - (2/m) ∫_{z_b}^{z} e^{-a (z-s)} f(s) ds.
+//     u(z) = e^{-a (z - z_b)} U + 2 g ∫_0^{z-z_b} e^{-a r} dr - (2/m) ∫_{z_b}^{z} e^{-a (z-s)} f(s)
+//     ds.
 //
 // The depth d is the first root of u (safeguarded Newton, u' = 2g - 2f/m - a u is free), and
 // the time t(z) = ∫ dz / sqrt(u) is integrated by adaptive Gauss–Kronrod after the

@@ -48,8 +48,12 @@ const auto depth_names = names_of(depth_table);
 const auto drag_names = names_of(drag_table);
 }  // namespace
 
-std::span<const std::string_view> depth_resistance_forms() { return depth_names; }
-std::span<const std::string_view> velocity_drag_forms() { return drag_names; }
+std::span<const std::string_view> depth_resistance_forms() {
+  return depth_names;
+}
+std::span<const std::string_view> velocity_drag_forms() {
+  return drag_names;
+}
 
 std::unique_ptr<DepthResistance> make_depth_resistance(std::string_view form) {
   for (const auto& e : depth_table)

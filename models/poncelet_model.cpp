@@ -66,9 +66,12 @@ std::string PonceletModel::describe() const {
 
 const char* to_string(ImpactEnd end) {
   switch (end) {
-    case ImpactEnd::stopped: return "stopped";
-    case ImpactEnd::depth_limit: return "z_max";
-    case ImpactEnd::time_limit: return "t_max";
+    case ImpactEnd::stopped:
+      return "stopped";
+    case ImpactEnd::depth_limit:
+      return "z_max";
+    case ImpactEnd::time_limit:
+      return "t_max";
   }
   return "?";
 }

@@ -19,8 +19,8 @@
 namespace gi::models {
 
 struct PonceletModel {
-  double mass = 0.0;     // kg, > 0
-  double gravity = 9.81; // m/s^2, >= 0
+  double mass = 0.0;      // kg, > 0
+  double gravity = 9.81;  // m/s^2, >= 0
   std::unique_ptr<VelocityDrag> h;
   std::unique_ptr<DepthResistance> f;
 
@@ -53,8 +53,8 @@ const char* to_string(ImpactEnd end);
 
 // Bounds that end a model which never stops; always finite, so no solver can hang.
 struct SolveLimits {
-  double max_depth = 10.0;   // z_max, m
-  double max_time = 100.0;   // t_max, s
+  double max_depth = 10.0;  // z_max, m
+  double max_time = 100.0;  // t_max, s
   std::vector<std::string> validate() const;
 };
 
@@ -66,8 +66,8 @@ struct ImpactResult {
   // Regime switches crossed (two-regime h): time (s) and speed (m/s) at each boundary.
   std::vector<double> switch_times;
   std::vector<double> switch_speeds;
-  long steps = 0;            // solver steps (CVODE) or root iterations (depth space)
-  long evaluations = 0;      // right-hand-side or integrand evaluations
+  long steps = 0;        // solver steps (CVODE) or root iterations (depth space)
+  long evaluations = 0;  // right-hand-side or integrand evaluations
   bool stopped() const { return end == ImpactEnd::stopped; }
 };
 

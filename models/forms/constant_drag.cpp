@@ -6,11 +6,12 @@
 namespace gi::models {
 
 namespace {
-constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"h", "kg/m", 0.0, std::numeric_limits<double>::infinity(), false,
-                  "inertial drag coefficient"}};
+constexpr std::array<ParameterSpec, 1> specs = {ParameterSpec{
+    "h", "kg/m", 0.0, std::numeric_limits<double>::infinity(), false, "inertial drag coefficient"}};
 }
 
-std::span<const ParameterSpec> ConstantDrag::parameter_specs() const { return specs; }
+std::span<const ParameterSpec> ConstantDrag::parameter_specs() const {
+  return specs;
+}
 
 }  // namespace gi::models

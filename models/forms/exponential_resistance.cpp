@@ -38,7 +38,9 @@ ExponentialResistance::ExponentialResistance(double f_inf, double lambda) : Dept
   set_parameter("lambda", lambda);
 }
 
-std::span<const ParameterSpec> ExponentialResistance::parameter_specs() const { return specs; }
+std::span<const ParameterSpec> ExponentialResistance::parameter_specs() const {
+  return specs;
+}
 
 double ExponentialResistance::force(double z) const {
   const double x = z / lambda();
@@ -51,8 +53,8 @@ double ExponentialResistance::force_slope(double z) const {
 }
 
 // ∫ e^{-a(z1-s)} f_inf (1 - e^{-(s/λ)²}) ds = f_inf [(1 - e^{-aL})/a - J],  L = z1 - z0, and
-// completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 - erf x0].
-// The erf difference is written with erfcx on the side where it would cancel, which also keeps
+// completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 - erf
+// x0]. The erf difference is written with erfcx on the side where it would cancel, which also keeps
 // every exponent <= 0:
 //   x0 >= 0:      J = λ√π/2 [e^{-aL - (z0/λ)²} erfcx(x0) - e^{-(z1/λ)²} erfcx(x1)]
 //   x1 <= 0:      J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)]

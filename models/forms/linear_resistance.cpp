@@ -13,7 +13,9 @@ constexpr std::array<ParameterSpec, 1> specs = {
                   "depth stiffness of the resistance"}};
 }
 
-std::span<const ParameterSpec> LinearResistance::parameter_specs() const { return specs; }
+std::span<const ParameterSpec> LinearResistance::parameter_specs() const {
+  return specs;
+}
 
 double LinearResistance::limit_force() const {
   return k() > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;

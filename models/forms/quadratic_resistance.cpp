@@ -13,7 +13,9 @@ constexpr std::array<ParameterSpec, 1> specs = {
                   "curvature of the resistance"}};
 }
 
-std::span<const ParameterSpec> QuadraticResistance::parameter_specs() const { return specs; }
+std::span<const ParameterSpec> QuadraticResistance::parameter_specs() const {
+  return specs;
+}
 
 double QuadraticResistance::limit_force() const {
   return k() > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
@@ -25,9 +27,9 @@ double QuadraticResistance::decayed_integral(double a, double z0, double z1) con
   const double delta = z1 - z0;
   if (!(delta > 0.0)) return 0.0;
   const auto eps = exponential_moments(a * delta);
-  const double m0 = eps.eps0;                        // ∫ e^{-ar} dr / Δ
-  const double m1 = eps.eps0 - eps.eps1;               // ∫ e^{-ar} w dr / Δ^2
-  const double m2 = eps.eps0 - 2.0 * eps.eps1 + eps.eps2; // ∫ e^{-ar} w^2 dr / Δ^3
+  const double m0 = eps.eps0;                              // ∫ e^{-ar} dr / Δ
+  const double m1 = eps.eps0 - eps.eps1;                   // ∫ e^{-ar} w dr / Δ^2
+  const double m2 = eps.eps0 - 2.0 * eps.eps1 + eps.eps2;  // ∫ e^{-ar} w^2 dr / Δ^3
   return k() * delta * (z0 * z0 * m0 + 2.0 * z0 * delta * m1 + delta * delta * m2);
 }
 

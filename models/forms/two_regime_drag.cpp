@@ -17,6 +17,8 @@ TwoRegimeDrag::TwoRegimeDrag(double h1, double h2, double switch_depth) : Veloci
   set_parameters(std::array{h1, h2, switch_depth});
 }
 
-std::span<const ParameterSpec> TwoRegimeDrag::parameter_specs() const { return specs; }
+std::span<const ParameterSpec> TwoRegimeDrag::parameter_specs() const {
+  return specs;
+}
 
 }  // namespace gi::models

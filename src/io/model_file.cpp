@@ -24,8 +24,7 @@ std::string shown(const json& value) {
 double read_number(const json& object, const std::string& key, const std::string& path,
                    const std::string& source) {
   const json& value = object.at(key);
-  if (!value.is_number())
-    throw InputError(source, path + key, shown(value), "expected a number");
+  if (!value.is_number()) throw InputError(source, path + key, shown(value), "expected a number");
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw InputError(source, path + key, shown(value), "must be finite");
   return x;
@@ -43,10 +42,10 @@ void reject_unknown_keys(const json& object, const std::set<std::string>& allowe
 
 const json& require_object(const json& parent, const std::string& key, const std::string& path,
                            const std::string& source) {
-  if (!parent.contains(key)) throw InputError(source, path + key, "", "missing; expected an object");
+  if (!parent.contains(key))
+    throw InputError(source, path + key, "", "missing; expected an object");
   const json& value = parent.at(key);
-  if (!value.is_object())
-    throw InputError(source, path + key, shown(value), "expected an object");
+  if (!value.is_object()) throw InputError(source, path + key, shown(value), "expected an object");
   return value;
 }
 
@@ -93,7 +92,8 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
   reject_unknown_keys(m, {"mass", "g", "h", "f", "note"}, path, source);
 
   models::PonceletModel model;
-  if (!m.contains("mass")) throw InputError(source, path + "mass", "", "missing; the projectile mass in kg");
+  if (!m.contains("mass"))
+    throw InputError(source, path + "mass", "", "missing; the projectile mass in kg");
   model.mass = read_number(m, "mass", path, source);
   if (!(model.mass > 0.0))
     throw InputError(source, path + "mass", shown(m.at("mass")), "must be > 0 (kg)");
@@ -141,7 +141,8 @@ models::PonceletModel read_model_file(const std::filesystem::path& path) {
     // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     std::string what = e.what();
     const auto pos = what.find("] ");
-    throw InputError(source, "", "", "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    throw InputError(source, "", "",
+                     "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   return parse_model(document, source);
 }
@@ -154,7 +155,9 @@ json model_to_json(const models::PonceletModel& model) {
       out[std::string(specs[i].name)] = form.parameters()[i];
     return out;
   };
-  return {{"mass", model.mass}, {"g", model.gravity}, {"h", form_json(*model.h)},
+  return {{"mass", model.mass},
+          {"g", model.gravity},
+          {"h", form_json(*model.h)},
           {"f", form_json(*model.f)}};
 }
 

@@ -1,9 +1,9 @@
 // predict_depth: final depth and stopping time of new impacts from a calibrated Poncelet model.
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -67,8 +67,9 @@ int run(const Arguments& a) {
     speeds.push_back(std::sqrt(2.0 * model.gravity * h));
   }
   if (speeds.empty())
-    throw InputError("no impact speed given; use --v0 LIST, --v0-range "
-                     "START:STOP:COUNT or --drop-height LIST (see --help)");
+    throw InputError(
+        "no impact speed given; use --v0 LIST, --v0-range "
+        "START:STOP:COUNT or --drop-height LIST (see --help)");
   for (double v : speeds)
     if (!(std::isfinite(v) && v >= 0.0))
       throw InputError("--v0", "", fmt::format("{}", v), "speeds must be finite and >= 0 (m/s)");
@@ -82,8 +83,8 @@ int run(const Arguments& a) {
   for (const auto& e : options.limits.validate()) throw InputError("option --" + e);
   for (const auto& e : options.cvode.validate()) throw InputError("option --" + e);
 
-  const int given = a.mu.has_value() + a.rho_p.has_value() + a.rho_g.has_value() +
-                    a.diameter.has_value();
+  const int given =
+      a.mu.has_value() + a.rho_p.has_value() + a.rho_g.has_value() + a.diameter.has_value();
   if (given != 0 && given != 4)
     throw InputError("Uehara's law needs all of --mu, --rho-p, --rho-g and --diameter");
   if (given == 4) {

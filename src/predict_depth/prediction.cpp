@@ -29,7 +29,9 @@ std::vector<Prediction> predict(const models::PonceletModel& model, std::span<co
 }
 
 namespace {
-bool has_switch(const models::PonceletModel& model) { return model.h->region_count() > 1; }
+bool has_switch(const models::PonceletModel& model) {
+  return model.h->region_count() > 1;
+}
 
 void append_number(std::string& line, double x, int precision) {
   fmt::format_to(std::back_inserter(line), "{:.{}g}", x, precision);
@@ -54,7 +56,8 @@ void write_csv(std::ostream& out, const models::PonceletModel& model,
     buffer += models::to_string(row.result.end);
     if (switches) {
       buffer += ',';
-      if (!row.result.switch_times.empty()) append_number(buffer, row.result.switch_times[0], precision);
+      if (!row.result.switch_times.empty())
+        append_number(buffer, row.result.switch_times[0], precision);
       buffer += ',';
       if (!row.result.switch_speeds.empty())
         append_number(buffer, row.result.switch_speeds[0], precision);
@@ -78,8 +81,8 @@ void write_json(std::ostream& out, const models::PonceletModel& model,
   const bool switches = has_switch(model);
   json doc;
   doc["model"] = model.describe();
-  doc["units"] = {{"v0", "m/s"}, {"depth", "m"}, {"t_stop", "s"}, {"t_switch", "s"},
-                  {"v_switch", "m/s"}, {"uehara_depth", "m"}};
+  doc["units"] = {{"v0", "m/s"},     {"depth", "m"},      {"t_stop", "s"},
+                  {"t_switch", "s"}, {"v_switch", "m/s"}, {"uehara_depth", "m"}};
   json list = json::array();
   for (const auto& row : rows) {
     json r = {{"v0", row.v0},
@@ -99,8 +102,9 @@ void write_json(std::ostream& out, const models::PonceletModel& model,
 
 void write_trajectory_csv(std::ostream& out, const models::PonceletModel& model, double v0,
                           const models::Trajectory& trajectory, int precision) {
-  std::string buffer = fmt::format("# trajectory of the Poncelet model {}\n# mass={:.17g}\n# v0={:.17g}\n# g={:.17g}\nt,z,v,F\n",
-                                   model.describe(), model.mass, v0, model.gravity);
+  std::string buffer = fmt::format(
+      "# trajectory of the Poncelet model {}\n# mass={:.17g}\n# v0={:.17g}\n# g={:.17g}\nt,z,v,F\n",
+      model.describe(), model.mass, v0, model.gravity);
   for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
     fmt::format_to(std::back_inserter(buffer), "{:.{}g},{:.{}g},{:.{}g},{:.{}g}\n",
                    trajectory.time[i], precision, trajectory.depth[i], precision,

@@ -41,10 +41,14 @@ TEST(ModelFile, ErrorsNameSourceKeyAndValue) {
     EXPECT_STREQ(e.what(), "m.json: model.f.k = -3: must be >= 0 (N/m)");
   }
   EXPECT_THROW(parse_model(json::parse(R"({"model": {"mass": 0.05, "g": -1,
-      "h": {"form": "constant", "h": 1}, "f": {"form": "none"}}})"), "x"), InputError);
+      "h": {"form": "constant", "h": 1}, "f": {"form": "none"}}})"),
+                           "x"),
+               InputError);
   EXPECT_THROW(parse_model(json::parse(R"([1, 2])"), "x"), InputError);
   EXPECT_THROW(parse_model(json::parse(R"({"model": {"mass": 0.05, "extra": 1,
-      "h": {"form": "constant", "h": 1}, "f": {"form": "none"}}})"), "x"), InputError);
+      "h": {"form": "constant", "h": 1}, "f": {"form": "none"}}})"),
+                           "x"),
+               InputError);
 }
 
 }  // namespace

@@ -146,9 +146,8 @@ TEST_P(TwoRegime, MatchesRegionwiseClosedForm) {
                0.0, 1.0, 1e-12)
         .value;
   };
-  const double t_s = time_over(0.0, p.z_s, [&](double z) {
-    return closed_u(a1, c, 2 * g, 0.0, p.v0 * p.v0, z);
-  });
+  const double t_s =
+      time_over(0.0, p.z_s, [&](double z) { return closed_u(a1, c, 2 * g, 0.0, p.v0 * p.v0, z); });
   const double t = t_s + time_over(p.z_s, d, [&](double z) {
                      return closed_u(a2, c, 2 * g - c * p.z_s, p.z_s, u_s, z);
                    });

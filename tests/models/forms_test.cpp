@@ -88,8 +88,7 @@ TEST_P(DragForms, RegionsStartAtSurfaceAndIncrease) {
   h->set_parameters(sample_parameters(*h, 0.02));
   ASSERT_TRUE(h->validate().empty());
   EXPECT_EQ(h->region_start(0), 0.0);
-  for (int i = 1; i < h->region_count(); ++i)
-    EXPECT_GT(h->region_start(i), h->region_start(i - 1));
+  for (int i = 1; i < h->region_count(); ++i) EXPECT_GT(h->region_start(i), h->region_start(i - 1));
   for (int i = 0; i < h->region_count(); ++i) EXPECT_GE(h->coefficient(i), 0.0);
 }
 

@@ -10,8 +10,8 @@ namespace {
 
 TEST(Quadrature, KronrodRuleIsExactForPolynomialsUpToDegree22) {
   for (int n = 0; n <= 22; ++n) {
-    const auto r = integrate_adaptive([n](double x) { return std::pow(x, n); }, 0.0, 2.0, 1e-15,
-                                      0.0, 1);
+    const auto r =
+        integrate_adaptive([n](double x) { return std::pow(x, n); }, 0.0, 2.0, 1e-15, 0.0, 1);
     EXPECT_NEAR(r.value, std::pow(2.0, n + 1) / (n + 1), 1e-13 * std::pow(2.0, n + 1)) << n;
   }
 }

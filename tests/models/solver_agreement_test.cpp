@@ -98,8 +98,8 @@ std::vector<Combination> all_combinations() {
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryCombination, ::testing::ValuesIn(all_combinations()),
                          [](const auto& info) {
-                           std::string name = std::string(info.param.h) + "_" +
-                                              std::string(info.param.f);
+                           std::string name =
+                               std::string(info.param.h) + "_" + std::string(info.param.f);
                            for (char& c : name)
                              if (c == '-') c = '_';
                            return name;

@@ -34,9 +34,10 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
 }
 
 TEST(PredictDepth, TableHasHeaderAndFiniteValuesForEveryExample) {
-  for (const auto& name : {"example-two-regime.json", "example-katsuragi-durian.json",
-                           "example-exponential.json"}) {
-    const auto r = run_tool(quoted(tool) + " " + quoted(data / "models" / name) + " --v0-range 1:10:10");
+  for (const auto& name :
+       {"example-two-regime.json", "example-katsuragi-durian.json", "example-exponential.json"}) {
+    const auto r =
+        run_tool(quoted(tool) + " " + quoted(data / "models" / name) + " --v0-range 1:10:10");
     ASSERT_EQ(r.status, 0) << r.err;
     const auto rows = parse_csv(r.out);
     ASSERT_EQ(rows.size(), 11u);
@@ -59,8 +60,9 @@ TEST(PredictDepth, KatsuragiDurianFileGivesTheLambertWDepthBothWays) {
   // example-katsuragi-durian.json: m = 0.0509 kg, d1 = 0.06 m (h = m/d1), k = 60 N/m.
   const double m = 0.0509, h = m / 0.06, k = 60.0;
   for (const char* method : {"exact", "cvode"}) {
-    const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-katsuragi-durian.json") +
-                            " --v0 0.5,4,12 --precision 17 --rtol 1e-11 --method " + method);
+    const auto r =
+        run_tool(quoted(tool) + " " + quoted(data / "models/example-katsuragi-durian.json") +
+                 " --v0 0.5,4,12 --precision 17 --rtol 1e-11 --method " + method);
     ASSERT_EQ(r.status, 0) << r.err;
     const auto rows = parse_csv(r.out);
     ASSERT_EQ(rows.size(), 4u);
@@ -73,8 +75,9 @@ TEST(PredictDepth, KatsuragiDurianFileGivesTheLambertWDepthBothWays) {
 }
 
 TEST(PredictDepth, UeharaColumnAndDropHeights) {
-  const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-two-regime.json") +
-                          " --drop-height 0.05,0.2 --mu 0.45 --rho-p 1520 --rho-g 1520 --diameter 0.04");
+  const auto r =
+      run_tool(quoted(tool) + " " + quoted(data / "models/example-two-regime.json") +
+               " --drop-height 0.05,0.2 --mu 0.45 --rho-p 1520 --rho-g 1520 --diameter 0.04");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = parse_csv(r.out);
   ASSERT_EQ(rows.size(), 3u);
@@ -91,8 +94,9 @@ TEST(PredictDepth, UeharaColumnAndDropHeights) {
 TEST(PredictDepth, JsonFormatAndTrajectoryFile) {
   const auto trajectory = std::filesystem::temp_directory_path() / "gi_predict_trajectory.csv";
   std::filesystem::remove(trajectory);
-  const auto r = run_tool(quoted(tool) + " " + quoted(data / "models/example-exponential.json") +
-                          " --v0 5 --format json --trajectory " + quoted(trajectory) + " --samples 50");
+  const auto r =
+      run_tool(quoted(tool) + " " + quoted(data / "models/example-exponential.json") +
+               " --v0 5 --format json --trajectory " + quoted(trajectory) + " --samples 50");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"rows\""), std::string::npos);
   EXPECT_NE(r.out.find("\"t_stop\""), std::string::npos);
@@ -162,8 +166,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(PredictDepth, BadOptionsExitTwoWithAMessage) {
   const auto model = quoted(data / "models/example-two-regime.json");
-  for (const std::string args : {" --v0 -1", " --v0 abc", " --v0-range 1:2", " ", " --v0 1 --method rk4",
-                                 " --v0 1 --mu 0.4", " --v0 1 --z-max -2"}) {
+  for (const std::string args :
+       {" --v0 -1", " --v0 abc", " --v0-range 1:2", " ", " --v0 1 --method rk4", " --v0 1 --mu 0.4",
+        " --v0 1 --z-max -2"}) {
     const auto r = run_tool(quoted(tool) + " " + model + args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_FALSE(r.err.empty()) << args;

@@ -20,8 +20,10 @@ struct ToolRun {
 inline ToolRun run_tool(const std::string& command) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
-  const auto out_path = dir / ("gi_tool_out_" + std::to_string(::getpid()) + "_" + std::to_string(counter));
-  const auto err_path = dir / ("gi_tool_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const auto out_path =
+      dir / ("gi_tool_out_" + std::to_string(::getpid()) + "_" + std::to_string(counter));
+  const auto err_path =
+      dir / ("gi_tool_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   const std::string full = command + " >" + out_path.string() + " 2>" + err_path.string();
   const int raw = std::system(full.c_str());
   ToolRun r;
@@ -39,6 +41,8 @@ inline ToolRun run_tool(const std::string& command) {
   return r;
 }
 
-inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+inline std::string quoted(const std::filesystem::path& p) {
+  return "'" + p.string() + "'";
+}
 
 }  // namespace gi::testing
