@@ -35,6 +35,7 @@ include_directories(${PROJECT_SOURCE_DIR})
 configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
 
 add_subdirectory(models)
+add_subdirectory(fitting)
 add_subdirectory(src)
 
 if(GI_BUILD_TESTS)

@@ -8,6 +8,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -101,6 +102,7 @@ struct CvodeIntegrator::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector abs_tol = nullptr;
+  N_Vector dky = nullptr;  // interpolated state at a sample time
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
   SUNNonlinearSolver nonlinear_solver = nullptr;
@@ -112,6 +114,7 @@ struct CvodeIntegrator::Impl {
       check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
       y = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
       abs_tol = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
+      dky = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
       // Fused vector kernels: CVODE's linear combinations in one pass (about a quarter
       // less time per step at N = 2, where overhead, not arithmetic, dominates).
       check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
@@ -151,6 +154,7 @@ struct CvodeIntegrator::Impl {
     if (matrix) SUNMatDestroy(matrix);
     if (nonlinear_solver) SUNNonlinSolFree(nonlinear_solver);
     if (abs_tol) N_VDestroy(abs_tol);
+    if (dky) N_VDestroy(dky);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
     mem = nullptr;
@@ -209,7 +213,13 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
   s.throw_if_failed(CVodeReInit(s.mem, 0.0, s.y), "CVodeReInit", 0.0);
   s.throw_if_failed(CVodeSetStopTime(s.mem, limits.max_time), "CVodeSetStopTime", 0.0);
 
-  if (samples) *samples = Trajectory{};
+  if (samples) {
+    *samples = Trajectory{};
+    samples->time.reserve(times.size());
+    samples->depth.reserve(times.size());
+    samples->speed.reserve(times.size());
+    samples->force.reserve(times.size());
+  }
   std::size_t next = 0;
   auto record = [&](double time, double z, double v, bool at_rest) {
     samples->time.push_back(time);
@@ -218,19 +228,45 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
     samples->force.push_back(at_rest ? model.mass * model.gravity
                                      : model.drag_force(z, v, d.region));
   };
+  // Samples come from CVODE's own interpolant of the last step, taken once per step as its
+  // Taylor coefficients about t_n (CVodeGetDky for k = 0..q) and evaluated here by Horner, so
+  // the integrator takes its own steps (CV_ONE_STEP) whatever the sampling: 5000 samples cost
+  // 5000 short polynomial evaluations, not 5000 library calls.
+  const double* yi = N_VGetArrayPointer(s.dky);
+  std::array<double, 13> cz{}, cv{};  // Taylor coefficients of z and v, order <= 12 (Adams)
   auto record_due = [&] {
-    if (!samples) return;
-    while (next < times.size() && times[next] <= t) record(times[next++], y[0], y[1], false);
+    if (!samples || next >= times.size() || times[next] > t) return;
+    int order = 0;
+    double tn = t;
+    s.throw_if_failed(CVodeGetLastOrder(s.mem, &order), "CVodeGetLastOrder", t);
+    s.throw_if_failed(CVodeGetCurrentTime(s.mem, &tn), "CVodeGetCurrentTime", t);
+    order = std::clamp(order, 0, 12);
+    double factorial = 1.0;
+    for (int k = 0; k <= order; ++k) {
+      if (k > 0) factorial *= k;
+      s.throw_if_failed(CVodeGetDky(s.mem, tn, k, s.dky), "CVodeGetDky", tn);
+      cz[std::size_t(k)] = yi[0] / factorial;
+      cv[std::size_t(k)] = yi[1] / factorial;
+    }
+    while (next < times.size() && times[next] <= t) {
+      const double dt = times[next] - tn;
+      double z = cz[std::size_t(order)], v = cv[std::size_t(order)];
+      for (int k = order - 1; k >= 0; --k) {
+        z = z * dt + cz[std::size_t(k)];
+        v = v * dt + cv[std::size_t(k)];
+      }
+      record(times[next], z, v, false);
+      ++next;
+    }
   };
 
   ImpactResult result;
   long steps_before_call = 0;
+  // Samples at t = 0 from the initial state (the interpolant exists only after a step).
+  if (samples)
+    while (next < times.size() && times[next] <= 0.0) record(times[next++], 0.0, v0, false);
   for (;;) {
-    record_due();
-    double tout =
-        (samples && next < times.size()) ? std::min(times[next], limits.max_time) : limits.max_time;
-    if (tout <= t) tout = limits.max_time;  // samples beyond t_max are not produced
-    const int flag = CVode(s.mem, tout, s.y, &t, CV_NORMAL);
+    const int flag = CVode(s.mem, limits.max_time, s.y, &t, CV_ONE_STEP);
     s.throw_if_failed(flag, "CVode", t);
     long steps = 0;
     CVodeGetNumSteps(s.mem, &steps);
@@ -238,6 +274,7 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
     if (result.steps > options_.max_steps)
       throw std::runtime_error("CVode: more than " + std::to_string(options_.max_steps) +
                                " steps before t = " + std::to_string(t) + " s");
+    record_due();
     if (flag == CV_ROOT_RETURN) {
       int found[3] = {0, 0, 0};
       CVodeGetRootInfo(s.mem, found);
@@ -264,7 +301,6 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
       continue;
     }
     if (flag == CV_TSTOP_RETURN || t >= limits.max_time) {
-      record_due();
       result.end = ImpactEnd::time_limit;
       break;
     }
@@ -276,7 +312,6 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
   result.time = t;
   result.final_speed = result.end == ImpactEnd::stopped ? 0.0 : y[1];
   if (samples && result.end == ImpactEnd::stopped) {
-    record_due();
     while (next < times.size()) record(times[next++], result.depth, 0.0, true);
   }
   return result;

@@ -19,6 +19,10 @@ struct ParameterSpec {
   double upper = std::numeric_limits<double>::infinity();
   bool lower_open = false;
   std::string_view meaning;
+  // The form is linear in this parameter (an amplitude such as k or h1): force or coefficient
+  // scale with it. The force-law fitter solves for amplitudes exactly by least squares and
+  // searches only the others (z_s, lambda).
+  bool amplitude = false;
 };
 
 // "must be > 0", "must be in [0, 1]", ... for messages and docs.

@@ -4,10 +4,14 @@ add_library(gi_io
   io/input_error.cpp
   io/atomic_file.cpp
   io/model_file.cpp
+  io/hdf5_handle.cpp
+  io/trace_file.cpp
+  io/svg_plot.cpp
 )
 add_library(gi::io ALIAS gi_io)
 target_include_directories(gi_io PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-target_link_libraries(gi_io PUBLIC gi::models nlohmann_json::nlohmann_json PRIVATE gi_warnings)
+target_link_libraries(gi_io PUBLIC gi::models gi::fitting nlohmann_json::nlohmann_json
+                            PRIVATE gi_warnings HDF5::HDF5)
 
 add_library(gi_predict predict_depth/prediction.cpp)
 target_link_libraries(gi_predict PUBLIC gi::models PRIVATE gi_warnings fmt::fmt nlohmann_json::nlohmann_json)

@@ -10,7 +10,7 @@ namespace gi::models {
 namespace {
 constexpr std::array<ParameterSpec, 2> specs = {
     ParameterSpec{"f_inf", "N", 0.0, std::numeric_limits<double>::infinity(), false,
-                  "deep (saturated) resistance"},
+                  "deep (saturated) resistance", true},
     ParameterSpec{"lambda", "m", 0.0, std::numeric_limits<double>::infinity(), true,
                   "depth over which the resistance saturates"}};
 

@@ -10,7 +10,7 @@ namespace gi::models {
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
     ParameterSpec{"k", "N/m", 0.0, std::numeric_limits<double>::infinity(), false,
-                  "depth stiffness of the resistance"}};
+                  "depth stiffness of the resistance", true}};
 }
 
 std::span<const ParameterSpec> LinearResistance::parameter_specs() const {

@@ -10,7 +10,7 @@ namespace gi::models {
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
     ParameterSpec{"k", "N/m^2", 0.0, std::numeric_limits<double>::infinity(), false,
-                  "curvature of the resistance"}};
+                  "curvature of the resistance", true}};
 }
 
 std::span<const ParameterSpec> QuadraticResistance::parameter_specs() const {

@@ -8,8 +8,8 @@ namespace gi::models {
 namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr std::array<ParameterSpec, 3> specs = {
-    ParameterSpec{"h1", "kg/m", 0.0, inf, false, "drag coefficient above the switch depth"},
-    ParameterSpec{"h2", "kg/m", 0.0, inf, false, "drag coefficient below the switch depth"},
+    ParameterSpec{"h1", "kg/m", 0.0, inf, false, "drag coefficient above the switch depth", true},
+    ParameterSpec{"h2", "kg/m", 0.0, inf, false, "drag coefficient below the switch depth", true},
     ParameterSpec{"z_s", "m", 0.0, inf, false, "switch depth between the two regimes"}};
 }  // namespace
 

@@ -1,0 +1,507 @@
+#include "fitting/calibration.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "fitting/levenberg_marquardt.hpp"
+#include "models/cvode_integrator.hpp"
+#include "models/depth_space_solver.hpp"
+#include "models/form_registry.hpp"
+
+namespace gi::fitting {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double failed = 1e30;  // objective of a model that cannot be evaluated
+
+double residual_scale(double option, double data) { return option > 0.0 ? option : data; }
+
+// ---------------------------------------------------------------- trajectory route
+class TrajectoryMisfit {
+ public:
+  TrajectoryMisfit(const std::vector<Trace>& traces, const ModelFamily& family, double rtol,
+                   const FitOptions& options)
+      : traces_(traces),
+        family_(family),
+        integrator_(models::CvodeOptions{.method = models::CvodeMethod::adams, .rel_tol = rtol}) {
+    for (const auto& t : traces_) {
+      scale_z_.push_back(1.0 / residual_scale(options.weight_z, std::max(t.max_depth(), 1e-12)));
+      scale_v_.push_back(1.0 / residual_scale(options.weight_v, t.v0));
+      count_ += t.size() * (t.has_speed() ? 2 : 1);
+    }
+  }
+  std::size_t count() const { return count_; }
+
+  // Weighted residuals (model − data) / scale, z then v per trace. False when the model is
+  // invalid or the integration fails.
+  bool residuals(const std::vector<double>& theta, std::vector<double>& out) {
+    out.clear();
+    for (std::size_t k = 0; k < traces_.size(); ++k) {
+      const Trace& t = traces_[k];
+      const auto model = family_.model(theta, t.mass, t.gravity);
+      if (!model.validate().empty()) return false;
+      const models::SolveLimits limits{.max_depth = 1e3 * std::max(t.max_depth(), 1e-6),
+                                       .max_time = t.t.back()};
+      try {
+        integrator_.integrate(model, t.v0, limits, t.t, &samples_);
+      } catch (const std::exception&) {
+        return false;
+      }
+      if (samples_.depth.size() != t.size()) return false;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        out.push_back((samples_.depth[i] - t.z[i]) * scale_z_[k]);
+      if (t.has_speed())
+        for (std::size_t i = 0; i < t.size(); ++i)
+          out.push_back((samples_.speed[i] - t.v[i]) * scale_v_[k]);
+    }
+    return true;
+  }
+
+  double rss(const std::vector<double>& theta) {
+    if (!residuals(theta, buffer_)) return failed;
+    double s = 0.0;
+    for (double r : buffer_) s += r * r;
+    return s;
+  }
+
+ private:
+  const std::vector<Trace>& traces_;
+  const ModelFamily& family_;
+  models::CvodeIntegrator integrator_;
+  models::Trajectory samples_;
+  std::vector<double> scale_z_, scale_v_, buffer_;
+  std::size_t count_ = 0;
+};
+
+// ---------------------------------------------------------------- force route
+struct ForcePoints {
+  std::vector<double> z, v, F;
+  double spacing = 0.0;  // typical z spacing of the averaged points, m
+};
+
+std::vector<double> speed_of(const Trace& t) {
+  if (t.has_speed()) return t.v;
+  std::vector<double> v(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
+    v[i] = (t.z[b] - t.z[a]) / (t.t[b] - t.t[a]);
+  }
+  return v;
+}
+
+ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace) {
+  ForcePoints out;
+  double spacing = std::numeric_limits<double>::infinity();
+  for (const auto& t : traces) {
+    if (!t.has_force())
+      throw std::invalid_argument(t.source + ": the force route needs the column F");
+    const auto v = speed_of(t);
+    Trace moving;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!(v[i] > 1e-3 * t.v0)) continue;  // at rest the bed only carries the weight
+      moving.t.push_back(t.t[i]);
+      moving.z.push_back(t.z[i]);
+      moving.v.push_back(v[i]);
+      moving.F.push_back(t.F[i]);
+    }
+    const std::size_t window = std::max<std::size_t>(1, moving.size() / std::max<std::size_t>(per_trace, 1));
+    const Trace averaged = block_average(moving, window);
+    out.z.insert(out.z.end(), averaged.z.begin(), averaged.z.end());
+    out.v.insert(out.v.end(), averaged.v.begin(), averaged.v.end());
+    out.F.insert(out.F.end(), averaged.F.begin(), averaged.F.end());
+    if (averaged.size() > 1) spacing = std::min(spacing, t.max_depth() / double(averaged.size()));
+  }
+  out.spacing = std::isfinite(spacing) ? spacing : 0.0;
+  return out;
+}
+
+// h(z) with each region's indicator smoothed over `width` (a linear ramp centred on the
+// boundary): the regression's misfit is then continuous in z_s instead of a staircase over
+// the sample depths, which the local search and the Jacobian need.
+double smoothed_h(const models::VelocityDrag& h, double z, double width) {
+  auto ramp = [&](double x) { return width > 0 ? std::clamp(x / width + 0.5, 0.0, 1.0) : (x >= 0 ? 1.0 : 0.0); };
+  double value = 0.0;
+  const int n = h.region_count();
+  for (int i = 0; i < n; ++i) {
+    const double enter = i == 0 ? 1.0 : ramp(z - h.region_start(i));
+    const double leave = i + 1 < n ? ramp(z - h.region_start(i + 1)) : 0.0;
+    value += h.coefficient(i) * (enter - leave);
+  }
+  return value;
+}
+
+class ForceRegression {
+ public:
+  ForceRegression(ForcePoints points, const ModelFamily& family, double mass, double gravity)
+      : points_(std::move(points)), family_(family), mass_(mass), gravity_(gravity) {
+    for (std::size_t i = 0; i < family.size(); ++i)
+      (family.parameters()[i].amplitude ? amplitudes_ : shapes_).push_back(i);
+    b_ = Eigen::Map<const Eigen::VectorXd>(points_.F.data(), Eigen::Index(points_.F.size()));
+  }
+  const std::vector<std::size_t>& shapes() const { return shapes_; }
+  std::size_t count() const { return points_.F.size(); }
+
+  // The model force at the points for a full θ.
+  Eigen::VectorXd predict(const std::vector<double>& theta) const {
+    const auto model = family_.model(theta, mass_, gravity_);
+    Eigen::VectorXd out(static_cast<Eigen::Index>(count()));
+    for (std::size_t i = 0; i < count(); ++i) {
+      const double z = points_.z[i], v = points_.v[i];
+      out[Eigen::Index(i)] = model.f->force(z) + smoothed_h(*model.h, z, points_.spacing) * v * std::abs(v);
+    }
+    return out;
+  }
+
+  // Given the shape parameters, solves the amplitudes by non-negative least squares (exact:
+  // every subset of active columns, at most 2^3 here) and returns the full θ and its RSS.
+  double profile(const std::vector<double>& shape_values, std::vector<double>& theta) const {
+    theta.assign(family_.size(), 0.0);
+    for (std::size_t k = 0; k < shapes_.size(); ++k) theta[shapes_[k]] = shape_values[k];
+    const auto model = family_.model(theta, mass_, gravity_);
+    if (!model.validate().empty()) return failed;
+    const Eigen::Index n = Eigen::Index(count()), p = Eigen::Index(amplitudes_.size());
+    Eigen::MatrixXd A(n, p);
+    for (Eigen::Index j = 0; j < p; ++j) {
+      std::vector<double> unit = theta;
+      unit[amplitudes_[std::size_t(j)]] = 1.0;
+      A.col(j) = predict(unit);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_x = Eigen::VectorXd::Zero(p);
+    const unsigned subsets = 1u << unsigned(p);
+    for (unsigned mask = subsets - 1;; --mask) {  // the full set first: usually feasible
+      std::vector<Eigen::Index> cols;
+      for (Eigen::Index j = 0; j < p; ++j)
+        if (mask & (1u << unsigned(j))) cols.push_back(j);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
+      if (!cols.empty()) {
+        Eigen::MatrixXd S(n, Eigen::Index(cols.size()));
+        for (std::size_t c = 0; c < cols.size(); ++c) S.col(Eigen::Index(c)) = A.col(cols[c]);
+        const Eigen::VectorXd xs = S.colPivHouseholderQr().solve(b_);
+        bool feasible = true;
+        for (std::size_t c = 0; c < cols.size(); ++c) {
+          if (!(xs[Eigen::Index(c)] >= 0.0)) feasible = false;
+          x[cols[c]] = xs[Eigen::Index(c)];
+        }
+        if (!feasible) {
+          if (mask == 0) break;
+          continue;
+        }
+      }
+      const double rss = (A * x - b_).squaredNorm();
+      if (rss < best) {
+        best = rss;
+        best_x = x;
+      }
+      if (mask == subsets - 1 && std::isfinite(best)) break;  // unconstrained optimum feasible
+      if (mask == 0) break;
+    }
+    for (Eigen::Index j = 0; j < p; ++j) theta[amplitudes_[std::size_t(j)]] = best_x[j];
+    return best;
+  }
+
+  Eigen::VectorXd residuals(const std::vector<double>& theta) const { return predict(theta) - b_; }
+
+ private:
+  ForcePoints points_;
+  const ModelFamily& family_;
+  double mass_, gravity_;
+  std::vector<std::size_t> amplitudes_, shapes_;
+  Eigen::VectorXd b_;
+};
+
+// Best of a global stage then a local polish, both in the unit box.
+SearchResult two_stage(const std::function<double(std::span<const double>)>& global_objective,
+                       const std::function<double(std::span<const double>)>& local_objective,
+                       std::vector<double> x0, const FitOptions& options, CandidateFit& fit,
+                       const ResidualFunction* residuals = nullptr) {
+  SearchResult start{x0, local_objective(x0), 1, "START"};
+  fit.evaluations += 1;
+  SearchResult global = minimise_in_unit_box(global_objective, x0, options.global);
+  fit.evaluations += global.evaluations;
+  fit.global_status = global.status;
+  std::vector<double> from = global.x;
+  if (options.global.algorithm != "none") {
+    const double at_global = local_objective(global.x);
+    fit.evaluations += 1;
+    if (!(at_global < start.value)) from = x0;
+  }
+  SearchOptions local_options = options.local;
+  if (local_options.algorithm == "LM" && !residuals) local_options.algorithm = "LN_BOBYQA";
+  SearchResult local =
+      local_options.algorithm == "LM"
+          ? levenberg_marquardt(*residuals, from, {.max_evaluations = local_options.max_evaluations})
+          : minimise_in_unit_box(local_objective, from, local_options);
+  fit.evaluations += local.evaluations;
+  fit.local_status = local.status;
+  return local.value <= start.value ? local : start;
+}
+
+// σ from the Jacobian of the residual vector at θ (central differences inside the bounds).
+void estimate_uncertainties(const std::function<bool(const std::vector<double>&, Eigen::VectorXd&)>& residuals,
+                            double rss, std::size_t n, CandidateFit& fit) {
+  const auto& specs = fit.family.parameters();
+  const std::size_t p = specs.size();
+  fit.parameters.clear();
+  for (std::size_t i = 0; i < p; ++i) {
+    ParameterEstimate e;
+    e.spec = specs[i];
+    e.value = fit.theta[i];
+    const double width = specs[i].upper - specs[i].lower;
+    e.at_bound = fit.theta[i] <= specs[i].lower + 1e-9 * width ||
+                 fit.theta[i] >= specs[i].upper - 1e-9 * width;
+    fit.parameters.push_back(e);
+  }
+  if (p == 0) return;
+  Eigen::VectorXd base;
+  if (!residuals(fit.theta, base)) return;
+  Eigen::MatrixXd J(base.size(), Eigen::Index(p));
+  for (std::size_t i = 0; i < p; ++i) {
+    const double width = specs[i].upper - specs[i].lower;
+    const double step = 1e-6 * std::max(std::abs(fit.theta[i]), 1e-3 * width);
+    std::vector<double> up = fit.theta, down = fit.theta;
+    up[i] = std::min(specs[i].upper, fit.theta[i] + step);
+    down[i] = std::max(specs[i].lower + (specs[i].positive ? 1e-12 * width : 0.0), fit.theta[i] - step);
+    Eigen::VectorXd ru, rd;
+    if (!residuals(up, ru) || !residuals(down, rd) || !(up[i] > down[i])) {
+      J.col(Eigen::Index(i)).setZero();
+      continue;
+    }
+    J.col(Eigen::Index(i)) = (ru - rd) / (up[i] - down[i]);
+  }
+  const double dof = n > p ? double(n - p) : 1.0;
+  const double s2 = std::max(rss, 0.0) / dof;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  const auto& V = svd.matrixV();
+  const double tol = 1e-10 * (sv.size() ? sv[0] : 0.0);
+  for (std::size_t i = 0; i < p; ++i) {
+    double var = 0.0;
+    bool null = false;
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      const double vik = V(Eigen::Index(i), k);
+      if (sv[k] > tol && sv[k] > 0.0)
+        var += vik * vik / (sv[k] * sv[k]);
+      else if (std::abs(vik) > 1e-3)
+        null = true;
+    }
+    auto& e = fit.parameters[i];
+    e.sigma = null ? std::numeric_limits<double>::infinity() : std::sqrt(s2 * var);
+    // A parameter the data cannot pin down: in a null direction of J, or known no better than
+    // its own size (and not simply zero because the optimum sits on its lower bound).
+    if (null || (e.sigma > std::abs(e.value) && !(e.at_bound && e.value == e.spec.lower && s2 == 0))) {
+      e.identifiable = false;
+      fit.warnings.push_back(e.spec.name + " is not identifiable from the trace(s): " +
+                             (null ? std::string("the misfit does not change with it")
+                                   : "its uncertainty exceeds its value"));
+    }
+  }
+}
+
+void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, CandidateFit& fit) {
+  models::CvodeIntegrator integrator(models::CvodeOptions{.rel_tol = options.rtol});
+  const models::DepthSpaceSolver exact;
+  fit.per_trace.clear();
+  for (const auto& t : traces) {
+    TraceMisfit m;
+    m.trace_depth = t.max_depth();
+    const auto model = fit.model(t);
+    models::Trajectory s;
+    const models::SolveLimits limits{.max_depth = 1e3 * std::max(t.max_depth(), 1e-6),
+                                     .max_time = t.t.back()};
+    integrator.integrate(model, t.v0, limits, t.t, &s);
+    auto rms = [&](const std::vector<double>& a, const std::vector<double>& b) {
+      if (b.empty() || a.size() != b.size()) return std::numeric_limits<double>::quiet_NaN();
+      double sum = 0.0;
+      for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+      return std::sqrt(sum / double(a.size()));
+    };
+    m.rms_z = rms(s.depth, t.z);
+    m.rms_v = rms(s.speed, t.v);
+    m.rms_F = rms(s.force, t.F);
+    const models::SolveLimits far{.max_depth = 100.0 * std::max(t.max_depth(), 1e-3),
+                                  .max_time = 100.0 * std::max(t.t.back(), 1e-3)};
+    const auto r = exact.solve(model, t.v0, far);
+    m.model_depth = r.depth;
+    m.model_time = r.time;
+    m.model_stopped = r.stopped();
+    if (!r.switch_times.empty()) {
+      m.switch_time = r.switch_times.front();
+      m.switch_speed = r.switch_speeds.front();
+    }
+    if (!m.model_stopped)
+      fit.warnings.push_back(t.source + ": the fitted model does not stop (it ends at " +
+                             std::string(models::to_string(r.end)) + ")");
+    fit.per_trace.push_back(m);
+  }
+}
+
+void information_criteria(CandidateFit& fit) {
+  const double n = double(fit.residuals), p = double(fit.family.size());
+  const double mean = std::max(fit.rss / n, std::numeric_limits<double>::min());
+  fit.aic = n * std::log(mean) + 2.0 * p;
+  fit.bic = n * std::log(mean) + p * std::log(n);
+}
+
+CandidateFit force_fit(const std::vector<Trace>& traces, ModelFamily family,
+                       const FitOptions& options) {
+  CandidateFit fit(std::move(family));
+  fit.route = Route::force;
+  const ForceRegression regression(force_points(traces, options.force_points), fit.family,
+                                   traces.front().mass, traces.front().gravity);
+  const auto& shapes = regression.shapes();
+  const auto& specs = fit.family.parameters();
+  auto shape_values = [&](std::span<const double> unit) {
+    std::vector<double> values(shapes.size());
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      const auto& s = specs[shapes[k]];
+      values[k] = s.lower + std::clamp(unit[k], 0.0, 1.0) * (s.upper - s.lower);
+    }
+    return values;
+  };
+  std::vector<double> theta;
+  auto objective = [&](std::span<const double> unit) {
+    return regression.profile(shape_values(unit), theta);
+  };
+  // Shape parameters start mid-range in depth (z_s, lambda ~ the trace's depth).
+  std::vector<double> x0(shapes.size(), 0.25);
+  const SearchResult best = shapes.empty()
+                                ? SearchResult{{}, objective(std::span<const double>{}), 1, "LINEAR"}
+                                : two_stage(objective, objective, x0, options, fit);
+  if (shapes.empty()) fit.evaluations += 1;
+  fit.rss = regression.profile(shape_values(best.x), fit.theta);
+  fit.residuals = regression.count();
+  estimate_uncertainties(
+      [&](const std::vector<double>& th, Eigen::VectorXd& r) {
+        r = regression.residuals(th);
+        return true;
+      },
+      fit.rss, fit.residuals, fit);
+  return fit;
+}
+
+CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family,
+                            const FitOptions& options) {
+  CandidateFit fit(std::move(family));
+  fit.route = Route::trajectory;
+  std::vector<double> x0(fit.family.size(), 0.05);
+  const bool have_force = std::all_of(traces.begin(), traces.end(),
+                                      [](const Trace& t) { return t.has_force(); });
+  if (options.start_from_force && have_force) {
+    FitOptions quick = options;
+    quick.local.max_evaluations = 400;
+    const CandidateFit start = force_fit(traces, fit.family, quick);
+    fit.evaluations += start.evaluations;
+    x0 = fit.family.to_unit(start.theta);
+  }
+  std::vector<Trace> coarse;
+  for (const auto& t : traces) coarse.push_back(subsample(t, options.search_samples));
+  TrajectoryMisfit search(coarse, fit.family, options.search_rtol, options);
+  TrajectoryMisfit full(traces, fit.family, options.rtol, options);
+  const double n_coarse = double(search.count()), n_full = double(full.count());
+  auto global_objective = [&](std::span<const double> u) {
+    return search.rss(fit.family.from_unit(u)) / n_coarse;
+  };
+  auto local_objective = [&](std::span<const double> u) {
+    return full.rss(fit.family.from_unit(u)) / n_full;
+  };
+  const ResidualFunction residuals = [&](std::span<const double> u, std::vector<double>& out) {
+    if (!full.residuals(fit.family.from_unit(u), out)) return false;
+    const double scale = 1.0 / std::sqrt(n_full);
+    for (double& r : out) r *= scale;
+    return true;
+  };
+  const SearchResult best =
+      two_stage(global_objective, local_objective, x0, options, fit, &residuals);
+  fit.theta = fit.family.from_unit(best.x);
+  fit.rss = full.rss(fit.theta);
+  fit.residuals = full.count();
+  std::vector<double> buffer;
+  estimate_uncertainties(
+      [&](const std::vector<double>& th, Eigen::VectorXd& r) {
+        if (!full.residuals(th, buffer)) return false;
+        r = Eigen::Map<const Eigen::VectorXd>(buffer.data(), Eigen::Index(buffer.size()));
+        return true;
+      },
+      fit.rss, fit.residuals, fit);
+  return fit;
+}
+
+}  // namespace
+
+std::span<const std::string> local_search_algorithms() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out{"LM"};
+    for (const auto& n : local_algorithms()) out.push_back(n);
+    return out;
+  }();
+  return names;
+}
+
+const char* to_string(Route route) { return route == Route::force ? "force" : "trajectory"; }
+
+std::vector<std::string> FitOptions::validate() const {
+  std::vector<std::string> errors;
+  auto known = [](std::span<const std::string> names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  auto list = [](std::span<const std::string> names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  };
+  if (!known(global_algorithms(), global.algorithm))
+    errors.push_back("global = " + global.algorithm + ": expected one of " + list(global_algorithms()));
+  if (!known(local_search_algorithms(), local.algorithm))
+    errors.push_back("local = " + local.algorithm + ": expected one of " +
+                     list(local_search_algorithms()));
+  if (global.max_evaluations < 1) errors.push_back("global evaluations: must be >= 1");
+  if (local.max_evaluations < 1) errors.push_back("local evaluations: must be >= 1");
+  if (!(rtol > 0.0 && rtol < 1.0)) errors.push_back("rtol: must be in (0, 1)");
+  if (!(search_rtol > 0.0 && search_rtol < 1.0)) errors.push_back("search rtol: must be in (0, 1)");
+  if (search_samples < 2) errors.push_back("search samples: must be >= 2");
+  if (!(weight_z >= 0.0) || !(weight_v >= 0.0)) errors.push_back("weights: must be >= 0");
+  return errors;
+}
+
+double CandidateFit::value(const std::string& name) const {
+  const auto& specs = family.parameters();
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    if (specs[i].name == name) return theta[i];
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
+                        const FitOptions& options) {
+  if (traces.empty()) throw std::invalid_argument("no traces to fit");
+  const auto start = Clock::now();
+  family.set_bounds_from(traces);
+  CandidateFit fit = options.route == Route::force ? force_fit(traces, std::move(family), options)
+                                                   : trajectory_fit(traces, std::move(family), options);
+  information_criteria(fit);
+  fill_misfits(traces, options, fit);
+  fit.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return fit;
+}
+
+std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOptions& options,
+                                  std::vector<std::string> h_forms,
+                                  std::vector<std::string> f_forms) {
+  if (h_forms.empty())
+    for (auto n : models::velocity_drag_forms()) h_forms.emplace_back(n);
+  if (f_forms.empty())
+    for (auto n : models::depth_resistance_forms()) f_forms.emplace_back(n);
+  std::vector<CandidateFit> fits;
+  for (const auto& h : h_forms)
+    for (const auto& f : f_forms) fits.push_back(fit_family(traces, ModelFamily(h, f), options));
+  std::stable_sort(fits.begin(), fits.end(),
+                   [](const CandidateFit& a, const CandidateFit& b) { return a.bic < b.bic; });
+  return fits;
+}
+
+}  // namespace gi::fitting

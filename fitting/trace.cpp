@@ -1,0 +1,91 @@
+#include "fitting/trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gi::fitting {
+
+double Trace::max_depth() const {
+  double d = 0.0;
+  for (double x : z) d = std::max(d, x);
+  return d;
+}
+
+std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows) {
+  std::vector<TraceProblem> out;
+  if (!(trace.mass > 0.0) || !std::isfinite(trace.mass))
+    out.push_back({0, "mass", trace.mass, "the projectile mass: a finite number > 0 (kg)"});
+  if (!(trace.v0 > 0.0) || !std::isfinite(trace.v0))
+    out.push_back({0, "v0", trace.v0, "the impact speed: a finite number > 0 (m/s)"});
+  const std::size_t n = trace.t.size();
+  if (trace.z.size() != n) out.push_back({0, "z", double(trace.z.size()), "as many values as t"});
+  if (trace.has_speed() && trace.v.size() != n)
+    out.push_back({0, "v", double(trace.v.size()), "as many values as t"});
+  if (trace.has_force() && trace.F.size() != n)
+    out.push_back({0, "F", double(trace.F.size()), "as many values as t"});
+  if (n < min_rows)
+    out.push_back({0, "t", double(n),
+                   "at least " + std::to_string(min_rows) + " rows (more rows than parameters)"});
+  if (!out.empty()) return out;
+  auto finite = [&](const std::vector<double>& column, const char* name) {
+    for (std::size_t i = 0; i < column.size(); ++i)
+      if (!std::isfinite(column[i])) {
+        out.push_back({i + 1, name, column[i], "a finite number"});
+        return;
+      }
+  };
+  finite(trace.t, "t");
+  finite(trace.z, "z");
+  finite(trace.v, "v");
+  finite(trace.F, "F");
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(trace.t[i] > trace.t[i - 1])) {
+      out.push_back({i + 1, "t", trace.t[i],
+                     "time strictly increasing (the previous row has t = " +
+                         std::to_string(trace.t[i - 1]) + ")"});
+      break;
+    }
+  return out;
+}
+
+namespace {
+template <class Pick>
+Trace select(const Trace& trace, std::size_t count, Pick&& pick) {
+  Trace out;
+  out.source = trace.source;
+  out.mass = trace.mass;
+  out.v0 = trace.v0;
+  out.gravity = trace.gravity;
+  auto take = [&](const std::vector<double>& from, std::vector<double>& to) {
+    if (from.empty()) return;
+    to.resize(count);
+    for (std::size_t i = 0; i < count; ++i) to[i] = pick(from, i);
+  };
+  take(trace.t, out.t);
+  take(trace.z, out.z);
+  take(trace.v, out.v);
+  take(trace.F, out.F);
+  return out;
+}
+}  // namespace
+
+Trace subsample(const Trace& trace, std::size_t count) {
+  const std::size_t n = trace.size();
+  if (count >= n || count < 2) return trace;
+  return select(trace, count, [&](const std::vector<double>& c, std::size_t i) {
+    return c[(i * (n - 1)) / (count - 1)];
+  });
+}
+
+Trace block_average(const Trace& trace, std::size_t window) {
+  const std::size_t n = trace.size();
+  if (window <= 1 || n == 0) return trace;
+  const std::size_t count = n / window;
+  return select(trace, count, [&](const std::vector<double>& c, std::size_t i) {
+    double sum = 0.0;
+    for (std::size_t j = i * window; j < (i + 1) * window; ++j) sum += c[j];
+    return sum / static_cast<double>(window);
+  });
+}
+
+}  // namespace gi::fitting
