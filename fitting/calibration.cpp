@@ -19,7 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double failed = 1e30;  // objective of a model that cannot be evaluated
 
-double residual_scale(double option, double data) { return option > 0.0 ? option : data; }
+double residual_scale(double option, double data) {
+  return option > 0.0 ? option : data;
+}
 
 // ---------------------------------------------------------------- trajectory route
 class TrajectoryMisfit {
@@ -109,7 +111,8 @@ ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace
       moving.v.push_back(v[i]);
       moving.F.push_back(t.F[i]);
     }
-    const std::size_t window = std::max<std::size_t>(1, moving.size() / std::max<std::size_t>(per_trace, 1));
+    const std::size_t window =
+        std::max<std::size_t>(1, moving.size() / std::max<std::size_t>(per_trace, 1));
     const Trace averaged = block_average(moving, window);
     out.z.insert(out.z.end(), averaged.z.begin(), averaged.z.end());
     out.v.insert(out.v.end(), averaged.v.begin(), averaged.v.end());
@@ -120,11 +123,13 @@ ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace
   return out;
 }
 
-// h(z) with each region's indicator smoothed over `width` (a linear ramp centred on the
+// h(z) with each region's indicator smoothed over `width` (3 point spacings; a ramp centred on the
 // boundary): the regression's misfit is then continuous in z_s instead of a staircase over
 // the sample depths, which the local search and the Jacobian need.
 double smoothed_h(const models::VelocityDrag& h, double z, double width) {
-  auto ramp = [&](double x) { return width > 0 ? std::clamp(x / width + 0.5, 0.0, 1.0) : (x >= 0 ? 1.0 : 0.0); };
+  auto ramp = [&](double x) {
+    return width > 0 ? std::clamp(x / width + 0.5, 0.0, 1.0) : (x >= 0 ? 1.0 : 0.0);
+  };
   double value = 0.0;
   const int n = h.region_count();
   for (int i = 0; i < n; ++i) {
@@ -144,6 +149,9 @@ class ForceRegression {
     b_ = Eigen::Map<const Eigen::VectorXd>(points_.F.data(), Eigen::Index(points_.F.size()));
   }
   const std::vector<std::size_t>& shapes() const { return shapes_; }
+  // Width of the regime-boundary ramp in point spacings: 3 while searching (a continuous
+  // misfit), one spacing for the final polish (little bias from the points inside the ramp).
+  void set_smoothing(double spacings) { smoothing_ = spacings; }
   std::size_t count() const { return points_.F.size(); }
 
   // The model force at the points for a full θ.
@@ -152,7 +160,9 @@ class ForceRegression {
     Eigen::VectorXd out(static_cast<Eigen::Index>(count()));
     for (std::size_t i = 0; i < count(); ++i) {
       const double z = points_.z[i], v = points_.v[i];
-      out[Eigen::Index(i)] = model.f->force(z) + smoothed_h(*model.h, z, points_.spacing) * v * std::abs(v);
+      out[Eigen::Index(i)] =
+          model.f->force(z) +
+          smoothed_h(*model.h, z, smoothing_ * points_.spacing) * v * std::abs(v);
     }
     return out;
   }
@@ -213,6 +223,7 @@ class ForceRegression {
   double mass_, gravity_;
   std::vector<std::size_t> amplitudes_, shapes_;
   Eigen::VectorXd b_;
+  double smoothing_ = 3.0;
 };
 
 // Best of a global stage then a local polish, both in the unit box.
@@ -233,18 +244,19 @@ SearchResult two_stage(const std::function<double(std::span<const double>)>& glo
   }
   SearchOptions local_options = options.local;
   if (local_options.algorithm == "LM" && !residuals) local_options.algorithm = "LN_BOBYQA";
-  SearchResult local =
-      local_options.algorithm == "LM"
-          ? levenberg_marquardt(*residuals, from, {.max_evaluations = local_options.max_evaluations})
-          : minimise_in_unit_box(local_objective, from, local_options);
+  SearchResult local = local_options.algorithm == "LM"
+                           ? levenberg_marquardt(*residuals, from,
+                                                 {.max_evaluations = local_options.max_evaluations})
+                           : minimise_in_unit_box(local_objective, from, local_options);
   fit.evaluations += local.evaluations;
   fit.local_status = local.status;
   return local.value <= start.value ? local : start;
 }
 
 // σ from the Jacobian of the residual vector at θ (central differences inside the bounds).
-void estimate_uncertainties(const std::function<bool(const std::vector<double>&, Eigen::VectorXd&)>& residuals,
-                            double rss, std::size_t n, CandidateFit& fit) {
+void estimate_uncertainties(
+    const std::function<bool(const std::vector<double>&, Eigen::VectorXd&)>& residuals, double rss,
+    std::size_t n, CandidateFit& fit) {
   const auto& specs = fit.family.parameters();
   const std::size_t p = specs.size();
   fit.parameters.clear();
@@ -266,13 +278,23 @@ void estimate_uncertainties(const std::function<bool(const std::vector<double>&,
     const double step = 1e-6 * std::max(std::abs(fit.theta[i]), 1e-3 * width);
     std::vector<double> up = fit.theta, down = fit.theta;
     up[i] = std::min(specs[i].upper, fit.theta[i] + step);
-    down[i] = std::max(specs[i].lower + (specs[i].positive ? 1e-12 * width : 0.0), fit.theta[i] - step);
+    down[i] =
+        std::max(specs[i].lower + (specs[i].positive ? 1e-12 * width : 0.0), fit.theta[i] - step);
     Eigen::VectorXd ru, rd;
     if (!residuals(up, ru) || !residuals(down, rd) || !(up[i] > down[i])) {
       J.col(Eigen::Index(i)).setZero();
       continue;
     }
     J.col(Eigen::Index(i)) = (ru - rd) / (up[i] - down[i]);
+  }
+  // Effect of sweeping each parameter across its whole search range, relative to the largest:
+  // a parameter that moves the residuals a million times less than another is not resolved by
+  // these data whatever the noise (e.g. z_s when h1 = h2).
+  double largest = 0.0;
+  std::vector<double> reach(p);
+  for (std::size_t i = 0; i < p; ++i) {
+    reach[i] = J.col(Eigen::Index(i)).norm() * (specs[i].upper - specs[i].lower);
+    largest = std::max(largest, reach[i]);
   }
   const double dof = n > p ? double(n - p) : 1.0;
   const double s2 = std::max(rss, 0.0) / dof;
@@ -290,11 +312,13 @@ void estimate_uncertainties(const std::function<bool(const std::vector<double>&,
       else if (std::abs(vik) > 1e-3)
         null = true;
     }
+    if (reach[i] < 1e-6 * largest) null = true;
     auto& e = fit.parameters[i];
     e.sigma = null ? std::numeric_limits<double>::infinity() : std::sqrt(s2 * var);
     // A parameter the data cannot pin down: in a null direction of J, or known no better than
     // its own size (and not simply zero because the optimum sits on its lower bound).
-    if (null || (e.sigma > std::abs(e.value) && !(e.at_bound && e.value == e.spec.lower && s2 == 0))) {
+    if (null ||
+        (e.sigma > std::abs(e.value) && !(e.at_bound && e.value == e.spec.lower && s2 == 0))) {
       e.identifiable = false;
       fit.warnings.push_back(e.spec.name + " is not identifiable from the trace(s): " +
                              (null ? std::string("the misfit does not change with it")
@@ -352,8 +376,8 @@ CandidateFit force_fit(const std::vector<Trace>& traces, ModelFamily family,
                        const FitOptions& options) {
   CandidateFit fit(std::move(family));
   fit.route = Route::force;
-  const ForceRegression regression(force_points(traces, options.force_points), fit.family,
-                                   traces.front().mass, traces.front().gravity);
+  ForceRegression regression(force_points(traces, options.force_points), fit.family,
+                             traces.front().mass, traces.front().gravity);
   const auto& shapes = regression.shapes();
   const auto& specs = fit.family.parameters();
   auto shape_values = [&](std::span<const double> unit) {
@@ -370,11 +394,25 @@ CandidateFit force_fit(const std::vector<Trace>& traces, ModelFamily family,
   };
   // Shape parameters start mid-range in depth (z_s, lambda ~ the trace's depth).
   std::vector<double> x0(shapes.size(), 0.25);
-  const SearchResult best = shapes.empty()
-                                ? SearchResult{{}, objective(std::span<const double>{}), 1, "LINEAR"}
-                                : two_stage(objective, objective, x0, options, fit);
+  // Profile evaluations are a small least-squares solve (tens of µs), so the shape search
+  // affords ten times the trajectory route's global budget.
+  FitOptions shape_options = options;
+  shape_options.global.max_evaluations = 10 * options.global.max_evaluations;
+  const SearchResult best =
+      shapes.empty() ? SearchResult{{}, objective(std::span<const double>{}), 1, "LINEAR"}
+                     : two_stage(objective, objective, x0, shape_options, fit);
   if (shapes.empty()) fit.evaluations += 1;
-  fit.rss = regression.profile(shape_values(best.x), fit.theta);
+  std::vector<double> x = best.x;
+  if (!shapes.empty()) {
+    regression.set_smoothing(1.0);
+    SearchOptions polish = options.local;
+    if (polish.algorithm == "LM" || polish.algorithm == "none") polish.algorithm = "LN_BOBYQA";
+    const auto sharp = minimise_in_unit_box(objective, x, polish);
+    fit.evaluations += sharp.evaluations;
+    x = sharp.x;
+    regression.set_smoothing(3.0);  // the Jacobian needs the continuous misfit
+  }
+  fit.rss = regression.profile(shape_values(x), fit.theta);
   fit.residuals = regression.count();
   estimate_uncertainties(
       [&](const std::vector<double>& th, Eigen::VectorXd& r) {
@@ -390,8 +428,8 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
   CandidateFit fit(std::move(family));
   fit.route = Route::trajectory;
   std::vector<double> x0(fit.family.size(), 0.05);
-  const bool have_force = std::all_of(traces.begin(), traces.end(),
-                                      [](const Trace& t) { return t.has_force(); });
+  const bool have_force =
+      std::all_of(traces.begin(), traces.end(), [](const Trace& t) { return t.has_force(); });
   if (options.start_from_force && have_force) {
     FitOptions quick = options;
     quick.local.max_evaluations = 400;
@@ -443,7 +481,9 @@ std::span<const std::string> local_search_algorithms() {
   return names;
 }
 
-const char* to_string(Route route) { return route == Route::force ? "force" : "trajectory"; }
+const char* to_string(Route route) {
+  return route == Route::force ? "force" : "trajectory";
+}
 
 std::vector<std::string> FitOptions::validate() const {
   std::vector<std::string> errors;
@@ -456,7 +496,8 @@ std::vector<std::string> FitOptions::validate() const {
     return s;
   };
   if (!known(global_algorithms(), global.algorithm))
-    errors.push_back("global = " + global.algorithm + ": expected one of " + list(global_algorithms()));
+    errors.push_back("global = " + global.algorithm + ": expected one of " +
+                     list(global_algorithms()));
   if (!known(local_search_algorithms(), local.algorithm))
     errors.push_back("local = " + local.algorithm + ": expected one of " +
                      list(local_search_algorithms()));
@@ -481,8 +522,9 @@ CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
   if (traces.empty()) throw std::invalid_argument("no traces to fit");
   const auto start = Clock::now();
   family.set_bounds_from(traces);
-  CandidateFit fit = options.route == Route::force ? force_fit(traces, std::move(family), options)
-                                                   : trajectory_fit(traces, std::move(family), options);
+  CandidateFit fit = options.route == Route::force
+                         ? force_fit(traces, std::move(family), options)
+                         : trajectory_fit(traces, std::move(family), options);
   information_criteria(fit);
   fill_misfits(traces, options, fit);
   fit.seconds = std::chrono::duration<double>(Clock::now() - start).count();

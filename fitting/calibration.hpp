@@ -37,7 +37,7 @@ struct FitOptions {
   double rtol = 1e-9;                // CVODE relative tolerance in the polish and final misfit
   double weight_z = 0.0;             // residual scales (m, m/s); 0: the trace's depth and v0
   double weight_v = 0.0;
-  std::size_t force_points = 200;    // force route: average into about this many points per trace
+  std::size_t force_points = 200;  // force route: average into about this many points per trace
   // Trajectory route: start from the force-route estimate when every trace has F.
   bool start_from_force = true;
   std::vector<std::string> validate() const;
@@ -66,10 +66,10 @@ struct CandidateFit {
   std::vector<double> theta;
   std::vector<ParameterEstimate> parameters;
   std::vector<TraceMisfit> per_trace;
-  double rss = 0.0;            // weighted sum of squared residuals of the route's objective
-  std::size_t residuals = 0;   // their number
+  double rss = 0.0;           // weighted sum of squared residuals of the route's objective
+  std::size_t residuals = 0;  // their number
   double aic = 0.0, bic = 0.0;
-  int evaluations = 0;         // objective evaluations, both stages
+  int evaluations = 0;  // objective evaluations, both stages
   double seconds = 0.0;
   std::string global_status, local_status;
   std::vector<std::string> warnings;

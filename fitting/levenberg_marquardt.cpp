@@ -46,7 +46,8 @@ SearchResult levenberg_marquardt(const ResidualFunction& residuals, std::vector<
         J.col(Eigen::Index(j)).setZero();
         continue;
       }
-      for (std::size_t i = 0; i < r.size(); ++i) J(Eigen::Index(i), Eigen::Index(j)) = (trial_r[i] - r[i]) / h;
+      for (std::size_t i = 0; i < r.size(); ++i)
+        J(Eigen::Index(i), Eigen::Index(j)) = (trial_r[i] - r[i]) / h;
     }
     const Eigen::Map<const Eigen::VectorXd> rv(r.data(), Eigen::Index(r.size()));
     const Eigen::MatrixXd A = J.transpose() * J;

@@ -11,10 +11,10 @@
 namespace gi::fitting {
 
 struct FittedParameter {
-  std::string name;   // "h.h1", "f.k", ...
+  std::string name;  // "h.h1", "f.k", ...
   std::string unit;
-  bool amplitude = false;  // the force is linear in it
-  bool positive = false;   // strictly > 0 (a length scale such as lambda)
+  bool amplitude = false;           // the force is linear in it
+  bool positive = false;            // strictly > 0 (a length scale such as lambda)
   double lower = 0.0, upper = 0.0;  // search bounds
 };
 
@@ -37,8 +37,7 @@ class ModelFamily {
   void set_bounds(std::size_t i, double lower, double upper);
 
   // The model for θ (mass and gravity from the trace).
-  models::PonceletModel model(const std::vector<double>& theta, double mass,
-                              double gravity) const;
+  models::PonceletModel model(const std::vector<double>& theta, double mass, double gravity) const;
   // θ ↔ unit box [0, 1]^n used by the search.
   std::vector<double> to_unit(const std::vector<double>& theta) const;
   std::vector<double> from_unit(std::span<const double> unit) const;

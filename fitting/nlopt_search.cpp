@@ -14,9 +14,8 @@ namespace gi::fitting {
 namespace {
 const std::vector<std::string> global_names = {"none",       "GN_DIRECT_L", "GN_DIRECT_L_RAND",
                                                "GN_CRS2_LM", "GN_ISRES",    "GN_ESCH"};
-const std::vector<std::string> local_names = {"none",     "LN_BOBYQA", "LN_NELDERMEAD",
-                                              "LN_SBPLX", "LN_COBYLA", "LN_NEWUOA_BOUND",
-                                              "LN_PRAXIS"};
+const std::vector<std::string> local_names = {
+    "none", "LN_BOBYQA", "LN_NELDERMEAD", "LN_SBPLX", "LN_COBYLA", "LN_NEWUOA_BOUND", "LN_PRAXIS"};
 
 struct OptDeleter {
   void operator()(nlopt_opt o) const { nlopt_destroy(o); }
@@ -49,13 +48,18 @@ double trampoline(unsigned n, const double* x, double*, void* data) {
 }
 
 void check(nlopt_result r, const char* call) {
-  if (r < 0) throw std::runtime_error(std::string("NLopt ") + call + " failed: " +
-                                      nlopt_result_to_string(r));
+  if (r < 0)
+    throw std::runtime_error(std::string("NLopt ") + call +
+                             " failed: " + nlopt_result_to_string(r));
 }
 }  // namespace
 
-std::span<const std::string> global_algorithms() { return global_names; }
-std::span<const std::string> local_algorithms() { return local_names; }
+std::span<const std::string> global_algorithms() {
+  return global_names;
+}
+std::span<const std::string> local_algorithms() {
+  return local_names;
+}
 
 SearchResult minimise_in_unit_box(const std::function<double(std::span<const double>)>& objective,
                                   std::vector<double> x0, const SearchOptions& options) {
@@ -69,10 +73,10 @@ SearchResult minimise_in_unit_box(const std::function<double(std::span<const dou
     result.status = "NONE";
     return result;
   }
-  const bool known = std::find(global_names.begin(), global_names.end(), options.algorithm) !=
-                         global_names.end() ||
-                     std::find(local_names.begin(), local_names.end(), options.algorithm) !=
-                         local_names.end();
+  const bool known =
+      std::find(global_names.begin(), global_names.end(), options.algorithm) !=
+          global_names.end() ||
+      std::find(local_names.begin(), local_names.end(), options.algorithm) != local_names.end();
   if (!known) throw std::invalid_argument("unknown NLopt algorithm " + options.algorithm);
   const nlopt_algorithm algorithm = nlopt_algorithm_from_string(options.algorithm.c_str());
   if (static_cast<int>(algorithm) < 0)
@@ -86,11 +90,14 @@ SearchResult minimise_in_unit_box(const std::function<double(std::span<const dou
   Context context{&objective, nullptr, 0, std::numeric_limits<double>::infinity(), x0};
   check(nlopt_set_min_objective(opt.get(), trampoline, &context), "set_min_objective");
   check(nlopt_set_maxeval(opt.get(), options.max_evaluations), "set_maxeval");
-  if (options.x_rel_tol > 0.0) check(nlopt_set_xtol_rel(opt.get(), options.x_rel_tol), "set_xtol_rel");
-  if (options.f_rel_tol > 0.0) check(nlopt_set_ftol_rel(opt.get(), options.f_rel_tol), "set_ftol_rel");
+  if (options.x_rel_tol > 0.0)
+    check(nlopt_set_xtol_rel(opt.get(), options.x_rel_tol), "set_xtol_rel");
+  if (options.f_rel_tol > 0.0)
+    check(nlopt_set_ftol_rel(opt.get(), options.f_rel_tol), "set_ftol_rel");
   // Initial step of the local methods: a tenth of the box, never leaving it.
   std::vector<double> step(n);
-  for (unsigned i = 0; i < n; ++i) step[i] = std::max(1e-6, std::min(0.1, std::max(x0[i], 1.0 - x0[i]) * 0.5));
+  for (unsigned i = 0; i < n; ++i)
+    step[i] = std::max(1e-6, std::min(0.1, std::max(x0[i], 1.0 - x0[i]) * 0.5));
   check(nlopt_set_initial_step(opt.get(), step.data()), "set_initial_step");
   nlopt_srand(options.seed);
 

@@ -15,11 +15,11 @@ std::span<const std::string> global_algorithms();  // "none", "GN_DIRECT_L", "GN
 std::span<const std::string> local_algorithms();   // "none", "LN_BOBYQA", "LN_NELDERMEAD", ...
 
 struct SearchOptions {
-  std::string algorithm;      // one of the names above; "none" returns x0 unchanged
+  std::string algorithm;  // one of the names above; "none" returns x0 unchanged
   int max_evaluations = 1000;
-  double x_rel_tol = 1e-10;   // in unit-box coordinates
-  double f_rel_tol = 0.0;     // 0: off
-  unsigned long seed = 1;     // for the stochastic algorithms (CRS2, ISRES, ESCH)
+  double x_rel_tol = 1e-10;  // in unit-box coordinates
+  double f_rel_tol = 0.0;    // 0: off
+  unsigned long seed = 1;    // for the stochastic algorithms (CRS2, ISRES, ESCH)
 };
 
 struct SearchResult {

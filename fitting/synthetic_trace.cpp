@@ -14,7 +14,8 @@ Trace synthesize_trace(const models::PonceletModel& model, double v0,
                        const SyntheticOptions& options) {
   double duration = options.duration;
   if (!(duration > 0.0)) {
-    const auto r = models::DepthSpaceSolver().solve(model, v0, {.max_depth = 10.0, .max_time = 10.0});
+    const auto r =
+        models::DepthSpaceSolver().solve(model, v0, {.max_depth = 10.0, .max_time = 10.0});
     duration = 1.2 * r.time;
   }
   Trace trace;

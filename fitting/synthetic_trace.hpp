@@ -11,7 +11,7 @@ namespace gi::fitting {
 
 struct SyntheticOptions {
   std::size_t samples = 1000;
-  double duration = 0.0;  // s; 0: 1.2 × the model's stopping time
+  double duration = 0.0;                               // s; 0: 1.2 × the model's stopping time
   double noise_z = 0.0, noise_v = 0.0, noise_F = 0.0;  // standard deviations, SI
   std::uint64_t seed = 1;
 };

@@ -10,10 +10,10 @@
 namespace gi::fitting {
 
 struct Trace {
-  std::string source;    // file name, for messages
-  double mass = 0.0;     // projectile mass, kg
-  double v0 = 0.0;       // impact speed at z = 0, m/s
-  double gravity = 9.81; // m/s^2
+  std::string source;              // file name, for messages
+  double mass = 0.0;               // projectile mass, kg
+  double v0 = 0.0;                 // impact speed at z = 0, m/s
+  double gravity = 9.81;           // m/s^2
   std::vector<double> t, z, v, F;  // v and F may be empty
 
   bool has_speed() const { return !v.empty(); }

@@ -19,3 +19,10 @@ target_link_libraries(gi_predict PUBLIC gi::models PRIVATE gi_warnings fmt::fmt 
 add_executable(predict_depth predict_depth/main.cpp)
 target_link_libraries(predict_depth PRIVATE gi_predict gi::io CLI11::CLI11 fmt::fmt gi_warnings)
 set_target_properties(predict_depth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_library(gi_fit_report poncelet_fit/report.cpp)
+target_link_libraries(gi_fit_report PUBLIC gi::fitting gi::io PRIVATE gi_warnings fmt::fmt)
+
+add_executable(poncelet_fit poncelet_fit/main.cpp)
+target_link_libraries(poncelet_fit PRIVATE gi_fit_report gi::io CLI11::CLI11 fmt::fmt gi_warnings)
+set_target_properties(poncelet_fit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -22,3 +22,16 @@ target_compile_definitions(tools_test PRIVATE
   GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(tools_test predict_depth)
 gtest_discover_tests(tools_test PROPERTIES LABELS tools TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
+add_executable(fitting_test fitting/calibration_test.cpp fitting/trace_test.cpp)
+target_link_libraries(fitting_test PRIVATE gi::fitting gi_warnings GTest::gtest_main)
+gtest_discover_tests(fitting_test PROPERTIES LABELS unit TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
+add_executable(poncelet_fit_test tools/poncelet_fit_test.cpp)
+target_link_libraries(poncelet_fit_test PRIVATE gi::io gi::fitting gi_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(poncelet_fit_test PRIVATE
+  GI_PONCELET_FIT="$<TARGET_FILE:poncelet_fit>"
+  GI_PREDICT_DEPTH="$<TARGET_FILE:predict_depth>"
+  GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(poncelet_fit_test poncelet_fit predict_depth)
+gtest_discover_tests(poncelet_fit_test PROPERTIES LABELS tools TIMEOUT 300 DISCOVERY_TIMEOUT 60)

@@ -6,8 +6,9 @@
 namespace gi::models {
 
 namespace {
-constexpr std::array<ParameterSpec, 1> specs = {ParameterSpec{
-    "h", "kg/m", 0.0, std::numeric_limits<double>::infinity(), false, "inertial drag coefficient", true}};
+constexpr std::array<ParameterSpec, 1> specs = {
+    ParameterSpec{"h", "kg/m", 0.0, std::numeric_limits<double>::infinity(), false,
+                  "inertial drag coefficient", true}};
 }
 
 std::span<const ParameterSpec> ConstantDrag::parameter_specs() const {

@@ -25,12 +25,24 @@ void check_status(herr_t status, const std::string& what) {
 Handle::~Handle() {
   if (id_ < 0) return;
   switch (kind_) {
-    case Kind::file: H5Fclose(id_); break;
-    case Kind::group: H5Gclose(id_); break;
-    case Kind::dataset: H5Dclose(id_); break;
-    case Kind::dataspace: H5Sclose(id_); break;
-    case Kind::attribute: H5Aclose(id_); break;
-    case Kind::plist: H5Pclose(id_); break;
+    case Kind::file:
+      H5Fclose(id_);
+      break;
+    case Kind::group:
+      H5Gclose(id_);
+      break;
+    case Kind::dataset:
+      H5Dclose(id_);
+      break;
+    case Kind::dataspace:
+      H5Sclose(id_);
+      break;
+    case Kind::attribute:
+      H5Aclose(id_);
+      break;
+    case Kind::plist:
+      H5Pclose(id_);
+      break;
   }
 }
 
@@ -50,9 +62,9 @@ Handle open_read(const std::string& path) {
 }
 
 Handle create(const std::string& path) {
-  return Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                      "creating " + path),
-                Handle::Kind::file);
+  return Handle(
+      check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating " + path),
+      Handle::Kind::file);
 }
 
 Handle create_group(const Handle& parent, const std::string& name) {
@@ -67,7 +79,8 @@ bool exists(const Handle& parent, const std::string& path) {
   while (true) {
     const std::size_t slash = path.find('/', pos + 1);
     const std::string prefix = path.substr(0, slash);
-    if (!prefix.empty() && prefix != "/" && H5Lexists(parent.get(), prefix.c_str(), H5P_DEFAULT) <= 0)
+    if (!prefix.empty() && prefix != "/" &&
+        H5Lexists(parent.get(), prefix.c_str(), H5P_DEFAULT) <= 0)
       return false;
     if (slash == std::string::npos) return true;
     pos = slash;
@@ -185,7 +198,8 @@ void write_attribute(const Handle& object, const std::string& name, const std::s
   H5Tset_size(type, value.size() + 1);
   H5Tset_strpad(type, H5T_STR_NULLTERM);
   Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"), Handle::Kind::dataspace);
-  const hid_t a = H5Acreate2(object.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t a =
+      H5Acreate2(object.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT);
   herr_t status = a >= 0 ? H5Awrite(a, type, value.c_str()) : -1;
   if (a >= 0) H5Aclose(a);
   H5Tclose(type);

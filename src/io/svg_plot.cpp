@@ -16,10 +16,14 @@ const char* const palette[] = {"#000000", "#1f77b4", "#d62728", "#2ca02c", "#ff7
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -81,16 +85,16 @@ void write_svg(const std::string& path, const Plot& plot, int width, int height)
       << label_of(x) << "</text>\n";
   }
   for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-9 * ys; y += ys) {
-    o << "<line x1=\"" << left - 5 << "\" y1=\"" << Y(y) << "\" x2=\"" << left << "\" y2=\""
-      << Y(y) << "\" stroke=\"black\"/><line x1=\"" << left << "\" y1=\"" << Y(y) << "\" x2=\""
-      << left + pw << "\" y2=\"" << Y(y) << "\" stroke=\"#e5e5e5\"/>\n";
+    o << "<line x1=\"" << left - 5 << "\" y1=\"" << Y(y) << "\" x2=\"" << left << "\" y2=\"" << Y(y)
+      << "\" stroke=\"black\"/><line x1=\"" << left << "\" y1=\"" << Y(y) << "\" x2=\"" << left + pw
+      << "\" y2=\"" << Y(y) << "\" stroke=\"#e5e5e5\"/>\n";
     o << "<text x=\"" << left - 8 << "\" y=\"" << Y(y) + 4 << "\" text-anchor=\"end\">"
       << label_of(y) << "</text>\n";
   }
   o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 15 << "\" text-anchor=\"middle\">"
     << escape(plot.x_label) << "</text>\n";
-  o << "<text transform=\"translate(18," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << escape(plot.y_label) << "</text>\n";
+  o << "<text transform=\"translate(18," << top + ph / 2
+    << ") rotate(-90)\" text-anchor=\"middle\">" << escape(plot.y_label) << "</text>\n";
   o << "<clipPath id=\"plot\"><rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw
     << "\" height=\"" << ph << "\"/></clipPath>\n<g clip-path=\"url(#plot)\">\n";
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
@@ -106,7 +110,8 @@ void write_svg(const std::string& path, const Plot& plot, int width, int height)
     } else {
       o << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.4\" points=\"";
       for (std::size_t i = 0; i < n; ++i)
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) o << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+          o << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';
       o << "\"/>\n";
     }
   }
@@ -114,9 +119,9 @@ void write_svg(const std::string& path, const Plot& plot, int width, int height)
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const double ly = top + 14 + 16 * double(k);
     const char* colour = palette[k % (sizeof(palette) / sizeof(*palette))];
-    o << "<rect x=\"" << left + pw - 190 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"4\" fill=\""
-      << colour << "\"/><text x=\"" << left + pw - 172 << "\" y=\"" << ly << "\">"
-      << escape(plot.series[k].label) << "</text>\n";
+    o << "<rect x=\"" << left + pw - 190 << "\" y=\"" << ly - 9
+      << "\" width=\"12\" height=\"4\" fill=\"" << colour << "\"/><text x=\"" << left + pw - 172
+      << "\" y=\"" << ly << "\">" << escape(plot.series[k].label) << "</text>\n";
   }
   o << "</svg>\n";
   file.commit();

@@ -59,11 +59,11 @@ void finish(fitting::Trace& trace, const std::string& path, const TraceReadOptio
   }
   const auto& p = problems.front();
   if (p.column == "mass")
-    throw InputError(path, "mass", std::isfinite(p.value) && p.value != 0 ? number_text(p.value) : "",
+    throw InputError(path, "mass",
+                     std::isfinite(p.value) && p.value != 0 ? number_text(p.value) : "",
                      (p.value == 0 ? "missing or not positive; " : "") + p.expected +
                          " (give it in the file or with --mass)");
-  if (p.column == "v0")
-    throw InputError(path, "v0", number_text(p.value), p.expected);
+  if (p.column == "v0") throw InputError(path, "v0", number_text(p.value), p.expected);
   if (p.row == 0) throw InputError(path, "column " + p.column, number_text(p.value), p.expected);
   throw InputError(path, where(p.row) + " " + p.column, number_text(p.value), p.expected);
 }
@@ -117,9 +117,10 @@ fitting::Trace read_trace_csv(const std::string& path, const TraceReadOptions& o
       }
       for (const char* required : {"t", "z"})
         if (std::find(columns.begin(), columns.end(), std::string(required)) == columns.end())
-          throw InputError(path, "line " + std::to_string(number) + " header", t,
-                           std::string("a header naming the columns, with at least t and z (missing ") +
-                               required + ")");
+          throw InputError(
+              path, "line " + std::to_string(number) + " header", t,
+              std::string("a header naming the columns, with at least t and z (missing ") +
+                  required + ")");
       continue;
     }
     if (cells.size() != columns.size())
@@ -174,8 +175,7 @@ fitting::Trace read_trace_hdf5(const std::string& path, const TraceReadOptions& 
 }
 
 fitting::Trace read_trace(const std::string& path, const TraceReadOptions& options) {
-  if (!std::filesystem::exists(path))
-    throw InputError(path, "", "", "no such file");
+  if (!std::filesystem::exists(path)) throw InputError(path, "", "", "no such file");
   std::ifstream in(path, std::ios::binary);
   char signature[8] = {};
   in.read(signature, 8);

@@ -1,0 +1,222 @@
+// poncelet_fit: calibrates the Poncelet drag-law family to impact traces (DEM or measured) and
+// compares the regimes.
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fitting/calibration.hpp"
+#include "generated/version.hpp"
+#include "models/form_registry.hpp"
+#include "src/io/atomic_file.hpp"
+#include "src/io/input_error.hpp"
+#include "src/io/trace_file.hpp"
+#include "src/poncelet_fit/report.hpp"
+
+namespace {
+
+using gi::io::InputError;
+
+struct Arguments {
+  std::vector<std::string> traces;
+  std::optional<double> mass;
+  std::string route = "trajectory";
+  std::vector<std::string> h_forms, f_forms;
+  bool each = false;
+  std::string output;
+  std::string plot_dir;
+  bool quiet = false;
+  gi::fitting::FitOptions options;
+};
+
+std::vector<std::string> checked_forms(const std::vector<std::string>& given,
+                                       std::span<const std::string_view> known,
+                                       const char* option) {
+  for (const auto& g : given)
+    if (std::find(known.begin(), known.end(), g) == known.end())
+      throw InputError(option, "", g,
+                       "unknown form; expected one of: " + gi::models::join_names(known));
+  return given;
+}
+
+int run(const Arguments& a, const std::vector<std::string>& command) {
+  const auto start = std::chrono::steady_clock::now();
+  gi::fitting::FitOptions options = a.options;
+  options.route = a.route == "force" ? gi::fitting::Route::force : gi::fitting::Route::trajectory;
+  for (const auto& e : options.validate()) throw InputError("option --" + e);
+  const auto h_forms = checked_forms(a.h_forms, gi::models::velocity_drag_forms(), "--h");
+  const auto f_forms = checked_forms(a.f_forms, gi::models::depth_resistance_forms(), "--f");
+  if (a.traces.empty()) throw InputError("no trace given; pass one or more files (see --help)");
+
+  // The most parameters any candidate has: a trace needs more rows than that.
+  std::size_t most = 0;
+  for (auto h : gi::models::velocity_drag_forms())
+    for (auto f : gi::models::depth_resistance_forms())
+      most = std::max(most, gi::fitting::ModelFamily(std::string(h), std::string(f)).size());
+  std::vector<gi::fitting::Trace> traces;
+  for (const auto& path : a.traces)
+    traces.push_back(
+        gi::io::read_trace(path, {.mass = a.mass, .v0 = std::nullopt, .min_rows = most + 1}));
+  if (options.route == gi::fitting::Route::force)
+    for (const auto& t : traces)
+      if (!t.has_force())
+        throw InputError(t.source, "column F", "",
+                         "missing; the force route needs F (or use --route trajectory)");
+
+  const bool progress = !a.quiet && isatty(STDERR_FILENO);
+  std::vector<std::string> hs = h_forms, fs = f_forms;
+  if (hs.empty())
+    for (auto n : gi::models::velocity_drag_forms()) hs.emplace_back(n);
+  if (fs.empty())
+    for (auto n : gi::models::depth_resistance_forms()) fs.emplace_back(n);
+
+  auto fit_set = [&](const std::vector<gi::fitting::Trace>& set, const std::string& what) {
+    std::vector<gi::fitting::CandidateFit> fits;
+    std::size_t k = 0;
+    for (const auto& h : hs)
+      for (const auto& f : fs) {
+        if (progress)
+          std::cerr << fmt::format("\rponcelet_fit: {} {}/{}: {} + {}            ", what, ++k,
+                                   hs.size() * fs.size(), h, f)
+                    << std::flush;
+        fits.push_back(gi::fitting::fit_family(set, gi::fitting::ModelFamily(h, f), options));
+      }
+    if (progress) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
+    std::stable_sort(fits.begin(), fits.end(),
+                     [](const auto& x, const auto& y) { return x.bic < y.bic; });
+    return fits;
+  };
+
+  const auto fits = fit_set(traces, traces.size() > 1 ? "joint fit" : "fit");
+  gi::fit_tool::print_table(std::cout, fits, traces);
+
+  nlohmann::ordered_json per_trace = nlohmann::ordered_json::array();
+  if (a.each && traces.size() > 1) {
+    // Per-speed fits of the jointly best family, and each trace's own best.
+    std::vector<gi::fitting::CandidateFit> sweep;
+    for (std::size_t i = 0; i < traces.size(); ++i) {
+      const std::vector<gi::fitting::Trace> one{traces[i]};
+      const auto own = fit_set(one, fmt::format("trace {}/{}", i + 1, traces.size()));
+      for (const auto& c : own)
+        if (c.family.label() == fits.front().family.label()) sweep.push_back(c);
+      nlohmann::ordered_json entry;
+      entry["file"] = traces[i].source;
+      entry["v0"] = traces[i].v0;
+      entry["best"] = own.front().family.label();
+      entry["candidates"] = nlohmann::ordered_json::array();
+      for (const auto& c : own) entry["candidates"].push_back(gi::fit_tool::candidate_json(c, one));
+      per_trace.push_back(entry);
+    }
+    std::cout << '\n';
+    gi::fit_tool::print_sweep(std::cout, sweep, traces);
+    std::cout.flush();
+  }
+
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!a.output.empty()) {
+    auto doc = gi::fit_tool::fit_document(fits, traces, {command, options, seconds});
+    if (!per_trace.empty()) doc["per_trace"] = per_trace;
+    gi::io::AtomicFile file(a.output);
+    file.stream() << doc.dump(2) << '\n';
+    file.commit();
+    if (!a.quiet)
+      std::cerr << "poncelet_fit: model (" << fits.front().family.label() << ") written to "
+                << a.output << '\n';
+  }
+  if (!a.plot_dir.empty()) {
+    const auto files = gi::fit_tool::write_plots(a.plot_dir, fits, traces);
+    if (!a.quiet)
+      std::cerr << fmt::format("poncelet_fit: {} figures written to {}/\n", files.size(),
+                               a.plot_dir);
+  }
+  if (!a.quiet) std::cerr << fmt::format("poncelet_fit: {:.2f} s\n", seconds);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "poncelet_fit: calibrate m z'' = m g - f(z) - h(z) z'|z'| to impact traces and compare\n"
+      "the regimes. By default every h form (constant, two-regime) is combined with every f\n"
+      "form (none, linear, quadratic, exponential), fitted jointly to all traces, and ranked by\n"
+      "BIC; the best becomes the output file's \"model\" (readable by predict_depth).",
+      "poncelet_fit"};
+  app.set_version_flag("--version", std::string(gi::version));
+  Arguments a;
+  app.add_option("traces", a.traces,
+                 "trace files: HDF5 from dem_run (/trace/t,z,v,F; attributes mass, v0) or CSV "
+                 "(header t,z[,v][,F]; '# mass=...' lines)");
+  app.add_option("--trace", a.traces, "a trace file (repeatable; same as a positional)");
+  app.add_option("--mass", a.mass, "projectile mass, kg (overrides the files')")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--route", a.route,
+                 "trajectory (CVODE, fit z(t), v(t)) or force (regress F on f(z) + h(z) v^2)")
+      ->check(CLI::IsMember({"trajectory", "force"}))
+      ->capture_default_str();
+  app.add_option("--h", a.h_forms, "h forms to try (comma-separated; default all)")->delimiter(',');
+  app.add_option("--f", a.f_forms, "f forms to try (comma-separated; default all)")->delimiter(',');
+  app.add_flag("--each", a.each, "also fit each trace on its own (per-speed sweep table)");
+  app.add_option("-o,--output", a.output,
+                 "write the model file (JSON) with the fit metadata and candidates");
+  app.add_option("--plot", a.plot_dir, "write SVG figures of the fit to this directory");
+  auto& o = a.options;
+  app.add_option("--global", o.global.algorithm,
+                 "global stage: none or an NLopt GN_ algorithm (GN_CRS2_LM, GN_DIRECT_L, GN_ISRES, "
+                 "GN_ESCH, ...)")
+      ->capture_default_str();
+  app.add_option("--local", o.local.algorithm,
+                 "local polish: LM (Levenberg-Marquardt) or an NLopt LN_ algorithm (LN_BOBYQA, "
+                 "LN_NELDERMEAD, LN_SBPLX, ...)")
+      ->capture_default_str();
+  app.add_option("--global-evals", o.global.max_evaluations,
+                 "evaluation budget of the global stage")
+      ->capture_default_str();
+  app.add_option("--local-evals", o.local.max_evaluations, "evaluation budget of the local polish")
+      ->capture_default_str();
+  app.add_option("--seed", o.global.seed, "seed of the stochastic global algorithms")
+      ->capture_default_str();
+  app.add_option("--rtol", o.rtol,
+                 "CVODE relative tolerance of the polish and the reported misfits")
+      ->capture_default_str();
+  app.add_option("--search-samples", o.search_samples, "samples per trace in the global stage")
+      ->capture_default_str();
+  app.add_option("--weight-z", o.weight_z,
+                 "scale of the z residuals, m (default: the trace's depth)");
+  app.add_option("--weight-v", o.weight_v, "scale of the v residuals, m/s (default: v0)");
+  app.add_option("--force-points", o.force_points, "force route: time-averaged points per trace")
+      ->capture_default_str();
+  app.add_flag("-q,--quiet", a.quiet, "no progress or summary on stderr");
+  app.footer(
+      "Examples:\n"
+      "  poncelet_fit traces/v3.h5 -o model.json --plot figures\n"
+      "  poncelet_fit a.csv b.csv --each --h two-regime --f linear\n"
+      "  poncelet_fit trace.csv --route force\n"
+      "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::vector<std::string> command(argv, argv + argc);
+  try {
+    return run(a, command);
+  } catch (const InputError& e) {
+    std::cerr << "poncelet_fit: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "poncelet_fit: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "poncelet_fit: numerical failure: " << e.what() << '\n';
+    return 3;
+  }
+}

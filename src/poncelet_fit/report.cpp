@@ -1,0 +1,231 @@
+#include "src/poncelet_fit/report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "generated/version.hpp"
+#include "models/cvode_integrator.hpp"
+#include "src/io/model_file.hpp"
+#include "src/io/svg_plot.hpp"
+
+namespace gi::fit_tool {
+
+namespace {
+std::string with_sigma(const fitting::ParameterEstimate& p) {
+  const std::string name = p.spec.name.substr(2);
+  if (!p.identifiable) return fmt::format("{}={:.4g} (n.i.)", name, p.value);
+  if (!std::isfinite(p.sigma) || p.sigma == 0.0) return fmt::format("{}={:.4g}", name, p.value);
+  return fmt::format("{}={:.4g}±{:.2g}", name, p.value, p.sigma);
+}
+
+double finite_or_nan(double x) {
+  return std::isfinite(x) ? x : std::nan("");
+}
+
+nlohmann::ordered_json number(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+}  // namespace
+
+void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fits,
+                 const std::vector<fitting::Trace>& traces) {
+  if (fits.empty()) return;
+  out << fmt::format(
+      "Regime comparison ({} route, {} trace{}; best BIC first; n.i. = not identifiable)\n",
+      fitting::to_string(fits.front().route), traces.size(), traces.size() == 1 ? "" : "s");
+  out << fmt::format("{:>2} {:<24} {:<60} {:>9} {:>9} {:>8} {:>11} {:>11} {:>15}\n", "#", "h + f",
+                     "parameters (SI) ± 1σ", "rms z mm", "rms v m/s", "rms F N", "AIC", "BIC",
+                     "depth mm fit/DEM");
+  int rank = 0;
+  for (const auto& f : fits) {
+    std::string params;
+    for (const auto& p : f.parameters) params += (params.empty() ? "" : " ") + with_sigma(p);
+    double rz = 0, rv = 0, rF = 0;
+    for (const auto& m : f.per_trace) {
+      rz += m.rms_z * m.rms_z;
+      rv += m.rms_v * m.rms_v;
+      rF += m.rms_F * m.rms_F;
+    }
+    const double k = double(std::max<std::size_t>(f.per_trace.size(), 1));
+    const auto& first = f.per_trace.front();
+    const std::string depth =
+        first.model_stopped
+            ? fmt::format("{:.2f}/{:.2f}", first.model_depth * 1e3, first.trace_depth * 1e3)
+            : fmt::format("no stop/{:.2f}", first.trace_depth * 1e3);
+    out << fmt::format(
+        "{:>2} {:<24} {:<60} {:>9.4f} {:>9.5f} {:>8.4f} {:>11.1f} {:>11.1f} {:>15}\n", ++rank,
+        f.family.label(), params, std::sqrt(rz / k) * 1e3, finite_or_nan(std::sqrt(rv / k)),
+        finite_or_nan(std::sqrt(rF / k)), f.aic, f.bic, depth);
+    const double z_s = f.value("h.z_s");
+    if (std::isfinite(z_s)) {
+      out << fmt::format("   {:<24} switch at z_s = {:.2f} mm", "", z_s * 1e3);
+      if (first.switch_speed) out << fmt::format(", v = {:.3f} m/s", *first.switch_speed);
+      const double h2 = f.value("h.h2");
+      if (h2 > 0) out << fmt::format(", h1/h2 = {:.3g}", f.value("h.h1") / h2);
+      out << '\n';
+    }
+  }
+  for (const auto& w : fits.front().warnings) out << "warning (best): " << w << '\n';
+  out << "depth: the first trace's, fitted model (exact path) / trace; rms over all traces\n";
+  out.flush();
+}
+
+void print_sweep(std::ostream& out, const std::vector<fitting::CandidateFit>& per_trace,
+                 const std::vector<fitting::Trace>& traces) {
+  if (per_trace.empty()) return;
+  out << fmt::format("Per-speed fits of {} ({} route)\n", per_trace.front().family.label(),
+                     fitting::to_string(per_trace.front().route));
+  out << fmt::format("{:>8}", "v0 m/s");
+  for (const auto& p : per_trace.front().parameters)
+    out << fmt::format(" {:>22}", p.spec.name + " " + p.spec.unit);
+  out << fmt::format(" {:>10} {:>10}\n", "depth mm", "DEM mm");
+  for (std::size_t i = 0; i < per_trace.size(); ++i) {
+    out << fmt::format("{:>8.3f}", traces[i].v0);
+    for (const auto& p : per_trace[i].parameters)
+      out << fmt::format(" {:>22}", std::isfinite(p.sigma) && p.identifiable
+                                        ? fmt::format("{:.4g}±{:.2g}", p.value, p.sigma)
+                                        : fmt::format("{:.4g} (n.i.)", p.value));
+    out << fmt::format(" {:>10.2f} {:>10.2f}\n", per_trace[i].per_trace.front().model_depth * 1e3,
+                       traces[i].max_depth() * 1e3);
+  }
+}
+
+nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
+                                      const std::vector<fitting::Trace>& traces) {
+  nlohmann::ordered_json c;
+  c["h"] = fit.family.h_form();
+  c["f"] = fit.family.f_form();
+  c["model"] = io::model_to_json(fit.model(traces.front()));
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (const auto& p : fit.parameters)
+    params[p.spec.name] = {{"value", p.value},       {"sigma", number(p.sigma)},
+                           {"unit", p.spec.unit},    {"identifiable", p.identifiable},
+                           {"at_bound", p.at_bound}, {"bounds", {p.spec.lower, p.spec.upper}}};
+  c["parameters"] = params;
+  c["rss"] = fit.rss;
+  c["residuals"] = fit.residuals;
+  c["aic"] = fit.aic;
+  c["bic"] = fit.bic;
+  c["evaluations"] = fit.evaluations;
+  c["seconds"] = fit.seconds;
+  c["global_status"] = fit.global_status;
+  c["local_status"] = fit.local_status;
+  nlohmann::ordered_json per = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < fit.per_trace.size(); ++i) {
+    const auto& m = fit.per_trace[i];
+    per.push_back({{"file", traces[i].source},
+                   {"v0", traces[i].v0},
+                   {"rms_z", number(m.rms_z)},
+                   {"rms_v", number(m.rms_v)},
+                   {"rms_F", number(m.rms_F)},
+                   {"trace_depth", m.trace_depth},
+                   {"model_depth", m.model_depth},
+                   {"model_time", m.model_time},
+                   {"model_stopped", m.model_stopped},
+                   {"switch_time", m.switch_time ? number(*m.switch_time) : nullptr},
+                   {"switch_speed", m.switch_speed ? number(*m.switch_speed) : nullptr}});
+  }
+  c["per_trace"] = per;
+  c["warnings"] = fit.warnings;
+  return c;
+}
+
+nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fits,
+                                    const std::vector<fitting::Trace>& traces, const RunInfo& run) {
+  nlohmann::ordered_json doc;
+  const auto& best = fits.front();
+  doc["note"] =
+      "Calibrated by poncelet_fit: the best candidate by BIC is 'model'; the others are "
+      "under 'candidates'.";
+  doc["model"] = io::model_to_json(best.model(traces.front()));
+  nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+  for (const auto& t : traces)
+    inputs.push_back({{"file", t.source},
+                      {"mass", t.mass},
+                      {"v0", t.v0},
+                      {"g", t.gravity},
+                      {"rows", t.size()},
+                      {"has_v", t.has_speed()},
+                      {"has_F", t.has_force()}});
+  const auto& o = run.options;
+  doc["fit"] = {
+      {"tool", "poncelet_fit " + std::string(gi::version)},
+      {"command", run.command},
+      {"inputs", inputs},
+      {"route", fitting::to_string(o.route)},
+      {"objective", o.route == fitting::Route::trajectory
+                        ? "sum of squared residuals of z(t)/z_scale and v(t)/v_scale (CVODE)"
+                        : "sum of squared residuals of the time-averaged force F(z, v)"},
+      {"global",
+       {{"algorithm", o.global.algorithm},
+        {"max_evaluations", o.global.max_evaluations},
+        {"seed", o.global.seed}}},
+      {"local", {{"algorithm", o.local.algorithm}, {"max_evaluations", o.local.max_evaluations}}},
+      {"rtol", o.rtol},
+      {"best", best.family.label()},
+      {"evaluations", best.evaluations},
+      {"seconds", run.seconds}};
+  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+  for (const auto& f : fits) candidates.push_back(candidate_json(f, traces));
+  doc["candidates"] = candidates;
+  return doc;
+}
+
+std::vector<std::string> write_plots(const std::string& directory,
+                                     const std::vector<fitting::CandidateFit>& fits,
+                                     const std::vector<fitting::Trace>& traces,
+                                     std::size_t max_candidates) {
+  std::filesystem::create_directories(directory);
+  std::vector<std::string> written;
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const auto& t = traces[k];
+    io::Plot zt{fmt::format("depth z(t), v0 = {:.3g} m/s", t.v0), "t (s)", "z (m)", {}};
+    io::Plot vt{fmt::format("speed v(t), v0 = {:.3g} m/s", t.v0), "t (s)", "v (m/s)", {}};
+    io::Plot vz{fmt::format("speed against depth, v0 = {:.3g} m/s", t.v0), "z (m)", "v (m/s)", {}};
+    io::Plot fv{fmt::format("resisting force against speed, v0 = {:.3g} m/s", t.v0),
+                "v (m/s)",
+                "F (N)",
+                {}};
+    zt.series.push_back({"trace", t.t, t.z, true});
+    if (t.has_speed()) {
+      vt.series.push_back({"trace", t.t, t.v, true});
+      vz.series.push_back({"trace", t.z, t.v, true});
+      if (t.has_force()) fv.series.push_back({"trace", t.v, t.F, true});
+    }
+    models::CvodeIntegrator cvode(models::CvodeOptions{.rel_tol = 1e-9});
+    for (std::size_t c = 0; c < std::min(max_candidates, fits.size()); ++c) {
+      models::Trajectory s;
+      try {
+        cvode.integrate(fits[c].model(t), t.v0, {.max_depth = 1e3, .max_time = t.t.back()}, t.t,
+                        &s);
+      } catch (const std::exception&) {
+        continue;
+      }
+      const std::string label = (c == 0 ? "best: " : "") + fits[c].family.label();
+      zt.series.push_back({label, s.time, s.depth, false});
+      vt.series.push_back({label, s.time, s.speed, false});
+      vz.series.push_back({label, s.depth, s.speed, false});
+      // F against v while moving (at rest the bed only carries the weight).
+      io::PlotSeries moving{label, {}, {}, false};
+      for (std::size_t i = 0; i < s.time.size(); ++i)
+        if (s.speed[i] > 0.0) {
+          moving.x.push_back(s.speed[i]);
+          moving.y.push_back(s.force[i]);
+        }
+      fv.series.push_back(moving);
+    }
+    const std::string stem = traces.size() == 1 ? "fit" : fmt::format("fit-{}", k + 1);
+    for (auto [plot, name] : {std::pair{&zt, "z-t"}, std::pair{&vt, "v-t"}, std::pair{&vz, "v-z"},
+                              std::pair{&fv, "F-v"}}) {
+      const std::string path =
+          (std::filesystem::path(directory) / (stem + "-" + name + ".svg")).string();
+      io::write_svg(path, *plot);
+      written.push_back(path);
+    }
+  }
+  return written;
+}
+
+}  // namespace gi::fit_tool

@@ -1,0 +1,130 @@
+// poncelet_fit end to end: synthetic traces written as CSV and HDF5, the model file it writes
+// read back by predict_depth, and every bad-input case in data/traces/invalid/.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fitting/model_family.hpp"
+#include "fitting/synthetic_trace.hpp"
+#include "models/depth_space_solver.hpp"
+#include "src/io/trace_file.hpp"
+#include "tests/tools/run_tool.hpp"
+
+namespace gi::testing {
+namespace {
+
+const std::filesystem::path fit_tool = GI_PONCELET_FIT;
+const std::filesystem::path predict_tool = GI_PREDICT_DEPTH;
+const std::filesystem::path data = GI_DATA_DIR;
+
+class PonceletFit : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("gi-fit-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
+
+const std::vector<double> truth = {1.6, 0.55, 0.012, 60.0};  // two-regime h, linear f
+
+fitting::Trace trace(double v0) {
+  const auto model = fitting::ModelFamily("two-regime", "linear").model(truth, 0.0509, 9.81);
+  return fitting::synthesize_trace(
+      model, v0, {.samples = 800, .noise_z = 2e-5, .noise_v = 2e-3, .noise_F = 5e-3, .seed = 21});
+}
+
+TEST_F(PonceletFit, FitsHdf5AndCsvTracesAndPredictDepthReadsTheResult) {
+  io::write_trace_hdf5((dir_ / "v2.h5").string(), trace(2.0));
+  io::write_trace_csv((dir_ / "v4.csv").string(), trace(4.0));
+  const auto model = dir_ / "model.json";
+  const auto r =
+      run_tool(quoted(fit_tool) + " " + quoted(dir_ / "v2.h5") + " " + quoted(dir_ / "v4.csv") +
+               " -o " + quoted(model) + " --plot " + quoted(dir_ / "figures") + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("two-regime + linear"), std::string::npos);
+  std::ifstream in(model);
+  const auto doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["fit"]["best"], "two-regime + linear");
+  EXPECT_EQ(doc["candidates"].size(), 8u);
+  const auto& h = doc["model"]["h"];
+  EXPECT_NEAR(h["h1"].get<double>(), 1.6, 0.016);
+  EXPECT_NEAR(h["z_s"].get<double>(), 0.012, 1.2e-4);
+  EXPECT_NEAR(doc["model"]["f"]["k"].get<double>(), 60.0, 0.6);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-1-z-t.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-2-F-v.svg"));
+
+  // The file is a model file: predict_depth reads it unchanged and agrees with the truth.
+  const auto p = run_tool(quoted(predict_tool) + " " + quoted(model) + " --v0 3");
+  ASSERT_EQ(p.status, 0) << p.err;
+  const auto exact = models::DepthSpaceSolver().solve(
+      fitting::ModelFamily("two-regime", "linear").model(truth, 0.0509, 9.81), 3.0);
+  std::istringstream rows(p.out);
+  std::string header, row;
+  std::getline(rows, header);
+  std::getline(rows, row);
+  const double depth = std::stod(row.substr(row.find(',') + 1));
+  EXPECT_NEAR(depth, exact.depth, 0.005 * exact.depth);
+}
+
+TEST_F(PonceletFit, EachGivesAPerSpeedSweep) {
+  io::write_trace_csv((dir_ / "a.csv").string(), trace(2.0));
+  io::write_trace_csv((dir_ / "b.csv").string(), trace(4.0));
+  const auto r = run_tool(quoted(fit_tool) + " " + quoted(dir_ / "a.csv") + " " +
+                          quoted(dir_ / "b.csv") + " --each --h two-regime --f linear -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Per-speed fits of two-regime + linear"), std::string::npos);
+}
+
+TEST_F(PonceletFit, ForceRouteNeedsTheForceColumn) {
+  auto t = trace(3.0);
+  t.F.clear();
+  io::write_trace_csv((dir_ / "noF.csv").string(), t);
+  const auto r = run_tool(quoted(fit_tool) + " " + quoted(dir_ / "noF.csv") + " --route force");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("noF.csv"), std::string::npos);
+  EXPECT_NE(r.err.find("column F"), std::string::npos);
+}
+
+struct BadCase {
+  const char* file;
+  const char* says;  // a fragment the one-line message must hold
+};
+
+TEST(PonceletFitBadInput, EveryMalformedTraceGetsOneClearLine) {
+  const BadCase cases[] = {
+      {"missing-z-column.csv", "missing z"},
+      {"too-few-rows.csv", "at least"},
+      {"time-not-increasing.csv", "line 7 t"},
+      {"non-finite-value.csv", "line 6 z"},
+      {"negative-mass.csv", "mass = -0.05"},
+      {"missing-mass.csv", "--mass"},
+      {"ragged-row.csv", "line 6"},
+  };
+  for (const auto& c : cases) {
+    const auto path = data / "traces" / "invalid" / c.file;
+    const auto r = run_tool(quoted(fit_tool) + " " + quoted(path));
+    EXPECT_EQ(r.status, 2) << c.file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.file << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const auto missing = run_tool(quoted(fit_tool) + " /nonexistent/trace.csv");
+  EXPECT_EQ(missing.status, 2);
+  const auto bad_algorithm =
+      run_tool(quoted(fit_tool) + " " + quoted(data / "traces" / "invalid" / "missing-mass.csv") +
+               " --mass 0.05 --global GN_NOPE");
+  EXPECT_EQ(bad_algorithm.status, 2);
+  EXPECT_NE(bad_algorithm.err.find("GN_NOPE"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gi::testing
