@@ -430,10 +430,22 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
   std::vector<double> x0(fit.family.size(), 0.05);
   const bool have_force =
       std::all_of(traces.begin(), traces.end(), [](const Trace& t) { return t.has_force(); });
-  if (options.start_from_force && have_force) {
+  if (options.start_from_force) {
+    // Without a measured F, the force the trajectory implies, m (g - dv/dt) by central
+    // differences, is good enough for a starting point (the polish fits z and v themselves).
+    std::vector<Trace> with_force = traces;
+    if (!have_force)
+      for (auto& t : with_force) {
+        t.v = speed_of(t);
+        t.F.resize(t.size());
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
+          t.F[i] = t.mass * (t.gravity - (t.v[b] - t.v[a]) / (t.t[b] - t.t[a]));
+        }
+      }
     FitOptions quick = options;
     quick.local.max_evaluations = 400;
-    const CandidateFit start = force_fit(traces, fit.family, quick);
+    const CandidateFit start = force_fit(with_force, fit.family, quick);
     fit.evaluations += start.evaluations;
     x0 = fit.family.to_unit(start.theta);
   }

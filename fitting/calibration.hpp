@@ -38,7 +38,8 @@ struct FitOptions {
   double weight_z = 0.0;             // residual scales (m, m/s); 0: the trace's depth and v0
   double weight_v = 0.0;
   std::size_t force_points = 200;  // force route: average into about this many points per trace
-  // Trajectory route: start from the force-route estimate when every trace has F.
+  // Trajectory route: start from the force-route estimate (on F, or on m (g - dv/dt) when a
+  // trace has no F column).
   bool start_from_force = true;
   std::vector<std::string> validate() const;
 };

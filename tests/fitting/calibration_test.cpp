@@ -196,3 +196,14 @@ TEST(Calibration, OptionsValidateNamesTheBadAlgorithm) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Calibration, TrajectoryRouteWorksWithoutAForceColumn) {
+  auto trace = trace_of("two-regime", "linear", 3.0, {.samples = 1500});
+  trace.F.clear();
+  const auto fit = fitting::fit_family({trace}, ModelFamily("two-regime", "linear"), FitOptions{});
+  const auto truth = true_parameters("two-regime", "linear");
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    EXPECT_NEAR(fit.theta[i], truth[i], 5e-3 * truth[i]) << fit.family.parameters()[i].name;
+}
+}  // namespace
