@@ -37,7 +37,7 @@ void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fi
       fitting::to_string(fits.front().route), traces.size(), traces.size() == 1 ? "" : "s");
   out << fmt::format("{:>2} {:<24} {:<60} {:>9} {:>9} {:>8} {:>11} {:>11} {:>15}\n", "#", "h + f",
                      "parameters (SI) ± 1σ", "rms z mm", "rms v m/s", "rms F N", "AIC", "BIC",
-                     "depth mm fit/DEM");
+                     "depth mm fit/trace");
   int rank = 0;
   for (const auto& f : fits) {
     std::string params;
@@ -80,7 +80,7 @@ void print_sweep(std::ostream& out, const std::vector<fitting::CandidateFit>& pe
   out << fmt::format("{:>8}", "v0 m/s");
   for (const auto& p : per_trace.front().parameters)
     out << fmt::format(" {:>22}", p.spec.name + " " + p.spec.unit);
-  out << fmt::format(" {:>10} {:>10}\n", "depth mm", "DEM mm");
+  out << fmt::format(" {:>10} {:>10}\n", "depth mm", "trace mm");
   for (std::size_t i = 0; i < per_trace.size(); ++i) {
     out << fmt::format("{:>8.3f}", traces[i].v0);
     for (const auto& p : per_trace[i].parameters)
