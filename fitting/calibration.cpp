@@ -86,14 +86,18 @@ struct ForcePoints {
   double spacing = 0.0;  // typical z spacing of the averaged points, m
 };
 
-std::vector<double> speed_of(const Trace& t) {
-  if (t.has_speed()) return t.v;
-  std::vector<double> v(t.size());
+// d(values)/dt by central differences (one-sided at the ends).
+std::vector<double> time_derivative(const Trace& t, const std::vector<double>& values) {
+  std::vector<double> out(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
-    v[i] = (t.z[b] - t.z[a]) / (t.t[b] - t.t[a]);
+    out[i] = (values[b] - values[a]) / (t.t[b] - t.t[a]);
   }
-  return v;
+  return out;
+}
+
+std::vector<double> speed_of(const Trace& t) {
+  return t.has_speed() ? t.v : time_derivative(t, t.z);
 }
 
 ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace) {
@@ -184,32 +188,30 @@ class ForceRegression {
     double best = std::numeric_limits<double>::infinity();
     Eigen::VectorXd best_x = Eigen::VectorXd::Zero(p);
     const unsigned subsets = 1u << unsigned(p);
-    for (unsigned mask = subsets - 1;; --mask) {  // the full set first: usually feasible
+    // The full set first: its unconstrained optimum is usually feasible, and then it is the
+    // non-negative optimum too.
+    for (unsigned mask = subsets; mask-- > 0;) {
       std::vector<Eigen::Index> cols;
       for (Eigen::Index j = 0; j < p; ++j)
         if (mask & (1u << unsigned(j))) cols.push_back(j);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
+      bool feasible = true;
       if (!cols.empty()) {
         Eigen::MatrixXd S(n, Eigen::Index(cols.size()));
         for (std::size_t c = 0; c < cols.size(); ++c) S.col(Eigen::Index(c)) = A.col(cols[c]);
         const Eigen::VectorXd xs = S.colPivHouseholderQr().solve(b_);
-        bool feasible = true;
         for (std::size_t c = 0; c < cols.size(); ++c) {
-          if (!(xs[Eigen::Index(c)] >= 0.0)) feasible = false;
+          feasible = feasible && xs[Eigen::Index(c)] >= 0.0;
           x[cols[c]] = xs[Eigen::Index(c)];
         }
-        if (!feasible) {
-          if (mask == 0) break;
-          continue;
-        }
       }
+      if (!feasible) continue;
       const double rss = (A * x - b_).squaredNorm();
       if (rss < best) {
         best = rss;
         best_x = x;
       }
-      if (mask == subsets - 1 && std::isfinite(best)) break;  // unconstrained optimum feasible
-      if (mask == 0) break;
+      if (mask == subsets - 1) break;
     }
     for (Eigen::Index j = 0; j < p; ++j) theta[amplitudes_[std::size_t(j)]] = best_x[j];
     return best;
@@ -437,11 +439,9 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     if (!have_force)
       for (auto& t : with_force) {
         t.v = speed_of(t);
+        const auto acceleration = time_derivative(t, t.v);
         t.F.resize(t.size());
-        for (std::size_t i = 0; i < t.size(); ++i) {
-          const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
-          t.F[i] = t.mass * (t.gravity - (t.v[b] - t.v[a]) / (t.t[b] - t.t[a]));
-        }
+        for (std::size_t i = 0; i < t.size(); ++i) t.F[i] = t.mass * (t.gravity - acceleration[i]);
       }
     FitOptions quick = options;
     quick.local.max_evaluations = 400;
@@ -545,14 +545,19 @@ CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
 
 std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOptions& options,
                                   std::vector<std::string> h_forms,
-                                  std::vector<std::string> f_forms) {
+                                  std::vector<std::string> f_forms, const FitProgress& progress) {
   if (h_forms.empty())
     for (auto n : models::velocity_drag_forms()) h_forms.emplace_back(n);
   if (f_forms.empty())
     for (auto n : models::depth_resistance_forms()) f_forms.emplace_back(n);
   std::vector<CandidateFit> fits;
+  const std::size_t total = h_forms.size() * f_forms.size();
   for (const auto& h : h_forms)
-    for (const auto& f : f_forms) fits.push_back(fit_family(traces, ModelFamily(h, f), options));
+    for (const auto& f : f_forms) {
+      ModelFamily family(h, f);
+      if (progress) progress(fits.size() + 1, total, family.label());
+      fits.push_back(fit_family(traces, std::move(family), options));
+    }
   std::stable_sort(fits.begin(), fits.end(),
                    [](const CandidateFit& a, const CandidateFit& b) { return a.bic < b.bic; });
   return fits;

@@ -11,6 +11,7 @@
 // Both search with NLopt: a global stage over the data-derived bounds, then a local polish.
 // Uncertainties come from the Jacobian of the residuals at the optimum (s² (JᵀJ)⁻¹).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,9 +87,13 @@ struct CandidateFit {
 CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
                         const FitOptions& options);
 
+// Called before each candidate: (1-based index, total, "h + f"). The library never prints.
+using FitProgress = std::function<void(std::size_t, std::size_t, const std::string&)>;
+
 // Every h × f combination of the registry (or the lists given), best BIC first.
 std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOptions& options,
                                   std::vector<std::string> h_forms = {},
-                                  std::vector<std::string> f_forms = {});
+                                  std::vector<std::string> f_forms = {},
+                                  const FitProgress& progress = {});
 
 }  // namespace gi::fitting

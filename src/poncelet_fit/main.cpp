@@ -70,27 +70,16 @@ int run(const Arguments& a, const std::vector<std::string>& command) {
         throw InputError(t.source, "column F", "",
                          "missing; the force route needs F (or use --route trajectory)");
 
-  const bool progress = !a.quiet && isatty(STDERR_FILENO);
-  std::vector<std::string> hs = h_forms, fs = f_forms;
-  if (hs.empty())
-    for (auto n : gi::models::velocity_drag_forms()) hs.emplace_back(n);
-  if (fs.empty())
-    for (auto n : gi::models::depth_resistance_forms()) fs.emplace_back(n);
-
+  const bool show_progress = !a.quiet && isatty(STDERR_FILENO);
   auto fit_set = [&](const std::vector<gi::fitting::Trace>& set, const std::string& what) {
-    std::vector<gi::fitting::CandidateFit> fits;
-    std::size_t k = 0;
-    for (const auto& h : hs)
-      for (const auto& f : fs) {
-        if (progress)
-          std::cerr << fmt::format("\rponcelet_fit: {} {}/{}: {} + {}            ", what, ++k,
-                                   hs.size() * fs.size(), h, f)
-                    << std::flush;
-        fits.push_back(gi::fitting::fit_family(set, gi::fitting::ModelFamily(h, f), options));
-      }
-    if (progress) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
-    std::stable_sort(fits.begin(), fits.end(),
-                     [](const auto& x, const auto& y) { return x.bic < y.bic; });
+    gi::fitting::FitProgress progress;
+    if (show_progress)
+      progress = [&](std::size_t k, std::size_t total, const std::string& label) {
+        std::cerr << fmt::format("\rponcelet_fit: {} {}/{}: {:<28}", what, k, total, label)
+                  << std::flush;
+      };
+    auto fits = gi::fitting::fit_all(set, options, h_forms, f_forms, progress);
+    if (show_progress) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
     return fits;
   };
 
