@@ -272,8 +272,13 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
     CVodeGetNumSteps(s.mem, &steps);
     result.steps = steps_before_call + steps;
     if (result.steps > options_.max_steps)
-      throw std::runtime_error("CVode: more than " + std::to_string(options_.max_steps) +
-                               " steps before t = " + std::to_string(t) + " s");
+      throw std::runtime_error(
+          "CVode: more than " + std::to_string(options_.max_steps) + " steps before t = " +
+          std::to_string(t) + " s" +
+          (options_.method == CvodeMethod::adams
+               ? " (the motion is stiff there, e.g. a long fall at terminal speed: use the BDF "
+                 "method, or the exact depth-space path)"
+               : " (raise max_steps, loosen the tolerance or lower t_max)"));
     record_due();
     if (flag == CV_ROOT_RETURN) {
       int found[3] = {0, 0, 0};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "models/exponential_moments.hpp"
 #include "models/quadrature.hpp"
@@ -47,6 +48,10 @@ class RegionProfile {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
   }
   const Region& region() const { return r_; }
+  std::string describe() const {
+    return "h region from z = " + std::to_string(r_.begin) + " m, 2h/m = " + std::to_string(r_.a) +
+           " 1/m, u = " + std::to_string(r_.u_begin) + " m^2/s^2 there";
+  }
   double gravity() const { return 0.5 * two_g_; }
 
  private:
@@ -115,20 +120,49 @@ double find_stop_depth(const RegionProfile& p, double lo, double hi, long& itera
 
 // ∫_{z0}^{z1} dz / sqrt(u) inside one region; `root` is the depth where u vanishes at z1
 // (or NaN when u(z1) > 0).
+//
+// A start from near rest (u(z0) = U small, u' = U' > 0) puts a near-singularity of 1/sqrt(u)
+// a distance c = U/U' before z0, invisible to a rule on [z0, z1] when c << z1 - z0 (a
+// 15-point rule then misses it and its error estimate with it). The integral is then graded:
+// pieces [z0 + 4^k c, z0 + 4^(k+1) c], each of which sees the singularity at a distance
+// comparable to its own length, up to a quarter of the interval; the rest takes the smoothstep
+// substitution z = a + L σ²(3 - 2σ), which removes the 1/sqrt singularity at a stop.
 double region_time(const RegionProfile& p, double z0, double z1, double root, double rel_tol,
                    long& evaluations) {
   const double length = z1 - z0;
   if (!(length > 0.0)) return 0.0;
   const bool ends_at_root = !std::isnan(root);
-  auto integrand = [&](double sigma) {
-    const double z = z0 + length * sigma * sigma * (3.0 - 2.0 * sigma);
-    const double u = (ends_at_root && sigma > 0.5) ? p.u_from_root(z, root) : p.u(z);
-    if (!(u > 0.0)) return 0.0;
-    return 6.0 * length * sigma * (1.0 - sigma) / std::sqrt(u);
+  auto check = [&](const QuadratureResult& q, double a, double b) {
+    evaluations += q.evaluations;
+    if (!q.converged || !std::isfinite(q.value))
+      throw std::runtime_error("depth-space solver: the stopping-time integral did not converge "
+                               "on z in [" + std::to_string(a) + ", " + std::to_string(b) +
+                               "] m (" + p.describe() + ")");
+    return q.value;
   };
-  const auto q = integrate_adaptive(integrand, 0.0, 1.0, rel_tol, 0.0, 128);
-  evaluations += q.evaluations;
-  return q.value;
+  double total = 0.0, a = z0;
+  const double u0 = p.u(z0), slope0 = p.du(z0, u0);
+  if (u0 > 0.0 && slope0 > 0.0 && u0 < slope0 * length / 64.0) {
+    const double c = u0 / slope0;
+    for (double edge = 4.0 * c; edge < 0.25 * length; edge *= 4.0) {
+      const double b = z0 + edge;
+      auto plain = [&](double z) { return 1.0 / std::sqrt(p.u(z)); };
+      total += check(integrate_adaptive(plain, a, b, rel_tol, 0.0, 128), a, b);
+      a = b;
+    }
+  }
+  const double rest = z1 - a;
+  auto integrand = [&](double sigma) {
+    const double z = a + rest * sigma * sigma * (3.0 - 2.0 * sigma);
+    // Backward from the root near it, but only within a decay length of it: the backward form
+    // grows as e^{a (d - z)} and cancels catastrophically further up.
+    const bool near_root = ends_at_root && sigma > 0.5 && p.region().a * (root - z) < 1.0;
+    const double u = near_root ? p.u_from_root(z, root) : p.u(z);
+    if (!(u > 0.0)) return 0.0;
+    return 6.0 * rest * sigma * (1.0 - sigma) / std::sqrt(u);
+  };
+  total += check(integrate_adaptive(integrand, 0.0, 1.0, rel_tol, 0.0, 128), a, z1);
+  return total;
 }
 
 std::vector<Region> regions_of(const PonceletModel& model, double v0) {

@@ -1,5 +1,6 @@
 #include "models/forms/exponential_resistance.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -30,6 +31,59 @@ double erfcx(double x) {
     sum += term;
   }
   return sum / (x * std::sqrt(std::numbers::pi));
+}
+
+// eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0..terms, each to a relative few ulps: eps_0
+// directly, the upward recurrence eps_n = (n eps_{n-1} - e^{-x}) / x for n <= x (errors shrink
+// by n/x), Miller's downward recurrence eps_{n-1} = (x eps_n + e^{-x}) / n for n > x, started
+// 12 (x < 1) or 50 orders higher from a guess, whose error shrinks by x/n per step below 1e-16.
+constexpr int max_terms = 16;
+constexpr int miller_start = max_terms + 50;
+consteval std::array<double, miller_start + 1> reciprocals() {
+  std::array<double, miller_start + 1> r{};
+  for (int m = 1; m <= miller_start; ++m) r[std::size_t(m)] = 1.0 / m;
+  return r;
+}
+constexpr auto inverse = reciprocals();
+
+void kernel_moments(double x, int terms, std::array<double, max_terms + 1>& eps) {
+  const double e = std::exp(-x);
+  eps[0] = x > 0.0 ? -std::expm1(-x) / x : 1.0;
+  int n = 1;
+  for (; n <= terms && n <= x; ++n) eps[std::size_t(n)] = (n * eps[std::size_t(n - 1)] - e) / x;
+  if (n > terms) return;
+  const int start = terms + (x < 1.0 ? 12 : 50);
+  double next = e / (start + 1);  // guess for eps_start
+  for (int m = start; m > n; --m) {
+    next = (x * next + e) * inverse[std::size_t(m)];  // eps_{m-1}
+    if (m - 1 <= terms) eps[std::size_t(m - 1)] = next;
+  }
+}
+
+// Thin or shallow intervals (L min(y1², 1) <= λ/1000, L = z1 - z0, y = z/λ): the closed form
+// below subtracts numbers of size f_inf L from each other to leave one of size ~ f L y² λ/L...
+// and loses digits as L/λ -> 0 or z/λ -> 0. Here f is expanded about z1 instead, with f^(n)
+// from the Hermite polynomials (e^{-y²} Σ H_n(y) t^n / n! = e^{-(y-t)²}):
+//   ∫_0^L e^{-a r} f(z1 - r) dr = L [f(z1) eps_0(aL) - f_inf e^{-y1²} Σ_{n>=1} H_n(y1) q^n
+//   eps_n(aL) / n!],  q = L/λ <= 0.1 (L <= z1),
+// truncated where (2 max(y, 3) q)^n / n! < 1e-16 (16 terms at q = 0.1).
+double thin_decayed_integral(double f_inf, double lambda, double a, double z0, double z1) {
+  const double length = z1 - z0, y = z1 / lambda, q = length / lambda;
+  const int terms = q <= 1e-6 ? 3 : q <= 1e-3 ? 6 : q <= 0.03 ? 11 : max_terms;
+  std::array<double, max_terms + 1> eps;
+  kernel_moments(a * length, terms, eps);
+  double h_prev = 1.0, h = 2.0 * y;  // H_0, H_1
+  double weight = q;                 // q^n / n!
+  double sum = 0.0;
+  for (int n = 1; n <= terms; ++n) {
+    sum += h * weight * eps[std::size_t(n)];
+    const double h_next = 2.0 * y * h - 2.0 * n * h_prev;
+    h_prev = h;
+    h = h_next;
+    weight *= q * inverse[std::size_t(n + 1)];
+  }
+  const double f1 = -f_inf * std::expm1(-y * y);
+  return length * (f1 * eps[0] - f_inf * std::exp(-y * y) * sum);
 }
 }  // namespace
 
@@ -62,6 +116,9 @@ double ExponentialResistance::force_slope(double z) const {
 double ExponentialResistance::decayed_integral(double a, double z0, double z1) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
+  const double y1_sq = (z1 / lam) * (z1 / lam);
+  if (length * std::min(y1_sq, 1.0) <= 1e-3 * lam)
+    return thin_decayed_integral(f_inf(), lam, a, z0, z1);
   const double c = 0.5 * a * lam;
   const double y0 = z0 / lam, y1 = z1 / lam;
   const double x0 = y0 - c, x1 = y1 - c;

@@ -52,7 +52,11 @@ TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
   auto f = make_depth_resistance(GetParam());
   f->set_parameters(sample_parameters(*f, 0.03));
   for (double a : {0.0, 0.5, 40.0, 3e3}) {
-    for (auto [z0, z1] : {std::pair{0.0, 0.05}, std::pair{0.012, 0.013}, std::pair{0.02, 0.3}}) {
+    // Deep, across, and far above the scale of the forms' parameters (relative accuracy must
+    // hold where f is a tiny fraction of its scale, too).
+    for (auto [z0, z1] : {std::pair{0.0, 0.05}, std::pair{0.012, 0.013}, std::pair{0.02, 0.3},
+                          std::pair{0.0, 1e-6}, std::pair{1e-7, 1e-4}, std::pair{1e-3, 1.4e-3},
+                          std::pair{1.4e-3, 1.6e-3}, std::pair{0.05, 0.0500001}}) {
       const double closed = f->decayed_integral(a, z0, z1);
       const double numeric = f->DepthResistance::decayed_integral(a, z0, z1);
       EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
