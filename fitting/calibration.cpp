@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -61,7 +62,29 @@ class TrajectoryMisfit {
         for (std::size_t i = 0; i < t.size(); ++i)
           out.push_back((samples_.speed[i] - t.v[i]) * scale_v_[k]);
     }
+    if (!mask_.empty())
+      for (std::size_t j = 0; j < out.size(); ++j) out[j] *= mask_[j];
     return true;
+  }
+
+  // Residuals left out (0) or kept (1), in the order of residuals(); empty: all kept.
+  void set_mask(std::vector<double> mask) {
+    std::size_t kept = 0;
+    for (double m : mask) kept += m != 0.0;
+    count_ = kept;
+    mask_ = std::move(mask);
+  }
+  // Where each trace's z and v blocks start in the residual vector, and their length.
+  std::vector<std::pair<std::size_t, std::size_t>> blocks() const {
+    std::vector<std::pair<std::size_t, std::size_t>> out;
+    std::size_t at = 0;
+    for (const auto& t : traces_) {
+      for (int c = 0; c < (t.has_speed() ? 2 : 1); ++c) {
+        out.push_back({at, t.size()});
+        at += t.size();
+      }
+    }
+    return out;
   }
 
   double rss(const std::vector<double>& theta) {
@@ -76,9 +99,47 @@ class TrajectoryMisfit {
   const ModelFamily& family_;
   models::CvodeIntegrator integrator_;
   models::Trajectory samples_;
-  std::vector<double> scale_z_, scale_v_, buffer_;
+  std::vector<double> scale_z_, scale_v_, buffer_, mask_;
   std::size_t count_ = 0;
 };
+
+// x with `digits` significant digits, for messages.
+std::string short_number(double x, int digits = 3) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+double median(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  const auto mid = x.begin() + std::ptrdiff_t(x.size() / 2);
+  std::nth_element(x.begin(), mid, x.end());
+  return *mid;
+}
+
+// Residuals more than `limit` robust standard deviations (1.4826 × the median absolute
+// deviation, per block: one trace's z or v) from their block's median. Returns the mask
+// (1 kept, 0 flagged) and the number flagged.
+std::pair<std::vector<double>, std::size_t> flag_outliers(
+    const std::vector<double>& r, const std::vector<std::pair<std::size_t, std::size_t>>& blocks,
+    double limit) {
+  std::vector<double> mask(r.size(), 1.0);
+  std::size_t flagged = 0;
+  for (auto [from, n] : blocks) {
+    std::vector<double> block(r.begin() + std::ptrdiff_t(from),
+                              r.begin() + std::ptrdiff_t(from + n));
+    const double centre = median(block);
+    for (double& x : block) x = std::abs(x - centre);
+    const double sigma = 1.4826 * median(block);
+    if (!(sigma > 0.0)) continue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(r[from + i] - centre) > limit * sigma) {
+        mask[from + i] = 0.0;
+        ++flagged;
+      }
+  }
+  return {mask, flagged};
+}
 
 // ---------------------------------------------------------------- force route
 struct ForcePoints {
@@ -97,7 +158,7 @@ std::vector<double> time_derivative(const Trace& t, const std::vector<double>& v
 }
 
 std::vector<double> speed_of(const Trace& t) {
-  return t.has_speed() ? t.v : time_derivative(t, t.z);
+  return speed_or_derivative(t);
 }
 
 ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace) {
@@ -108,7 +169,10 @@ ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace
       throw std::invalid_argument(t.source + ": the force route needs the column F");
     const auto v = speed_of(t);
     Trace moving;
-    for (std::size_t i = 0; i < t.size(); ++i) {
+    // Up to the first rest only: the law holds while the projectile moves, and the bed carries
+    // just the weight after it (noisy speeds at rest would otherwise leak through).
+    const std::size_t rest = rest_index(t);
+    for (std::size_t i = 0; i < rest; ++i) {
       if (!(v[i] > 1e-3 * t.v0)) continue;  // at rest the bed only carries the weight
       moving.t.push_back(t.t[i]);
       moving.z.push_back(t.z[i]);
@@ -299,7 +363,27 @@ void estimate_uncertainties(
     largest = std::max(largest, reach[i]);
   }
   const double dof = n > p ? double(n - p) : 1.0;
-  const double s2 = std::max(rss, 0.0) / dof;
+  double s2 = std::max(rss, 0.0) / dof;
+  // Correlated residuals (a model that misses structure, not white noise) carry fewer
+  // independent samples than their count: with lag-1 autocorrelation ρ the variance grows by
+  // (1 + ρ) / (1 - ρ) (the AR(1) effective sample size).
+  {
+    double num = 0.0, den = 0.0;
+    for (Eigen::Index i = 0; i < base.size(); ++i) {
+      den += base[i] * base[i];
+      if (i + 1 < base.size()) num += base[i] * base[i + 1];
+    }
+    const double rho = den > 0.0 ? std::clamp(num / den, 0.0, 0.999) : 0.0;
+    const double inflation = (1.0 + rho) / (1.0 - rho);
+    fit.sigma_inflation = std::sqrt(inflation);
+    if (fit.sigma_inflation > 3.0)
+      fit.warnings.push_back(
+          "the residuals are strongly correlated (lag-1 autocorrelation " +
+          short_number(rho) +
+          "): the model misses systematic structure, and the uncertainties are widened by " +
+          short_number(fit.sigma_inflation, 2) + "x for it");
+    s2 *= inflation;
+  }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
   const auto& sv = svd.singularValues();
   const auto& V = svd.matrixV();
@@ -336,6 +420,15 @@ void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, C
   for (const auto& t : traces) {
     TraceMisfit m;
     m.trace_depth = t.max_depth();
+    if (rest_index(t) == t.size()) {
+      const double v_end = speed_of(t).back();
+      if (v_end > 0.05 * t.v0)
+        fit.warnings.push_back(
+            t.source + ": the trace ends before the projectile stops (v = " +
+            short_number(v_end) + " m/s, " + short_number(100.0 * v_end / t.v0, 2) +
+            " % of v0, at t = " + short_number(t.t.back()) +
+            " s): the final depth and the depth-dependent terms are extrapolated");
+    }
     const auto model = fit.model(t);
     models::Trajectory s;
     const models::SolveLimits limits{.max_depth = 1e3 * std::max(t.max_depth(), 1e-6),
@@ -352,7 +445,13 @@ void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, C
     m.rms_F = rms(s.force, t.F);
     const models::SolveLimits far{.max_depth = 100.0 * std::max(t.max_depth(), 1e-3),
                                   .max_time = 100.0 * std::max(t.t.back(), 1e-3)};
-    const auto r = exact.solve(model, t.v0, far);
+    models::ImpactResult r;
+    try {
+      r = exact.solve(model, t.v0, far);
+    } catch (const std::runtime_error& e) {  // the exact path gave up: integrate in time instead
+      fit.warnings.push_back(t.source + ": " + e.what() + "; depth and t_stop from CVODE");
+      r = integrator.integrate(model, t.v0, far);
+    }
     m.model_depth = r.depth;
     m.model_time = r.time;
     m.model_stopped = r.stopped();
@@ -450,7 +549,7 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     x0 = fit.family.to_unit(start.theta);
   }
   std::vector<Trace> coarse;
-  for (const auto& t : traces) coarse.push_back(subsample(t, options.search_samples));
+  for (const auto& t : traces) coarse.push_back(subsample_motion(t, options.search_samples));
   TrajectoryMisfit search(coarse, fit.family, options.search_rtol, options);
   TrajectoryMisfit full(traces, fit.family, options.rtol, options);
   const double n_coarse = double(search.count()), n_full = double(full.count());
@@ -466,8 +565,60 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     for (double& r : out) r *= scale;
     return true;
   };
-  const SearchResult best =
-      two_stage(global_objective, local_objective, x0, options, fit, &residuals);
+  SearchResult best = two_stage(global_objective, local_objective, x0, options, fit, &residuals);
+  // Outliers (a tracking glitch, a frozen stretch): residuals beyond 8 robust sigmas. Reported
+  // always; when they are few (at most 5 %, so not the model's own systematic misfit), left out
+  // of a second polish from the first optimum.
+  {
+    std::vector<double> r;
+    if (full.residuals(fit.family.from_unit(best.x), r)) {
+      auto [mask, flagged] = flag_outliers(r, full.blocks(), 8.0);
+      if (flagged > 0) {
+        const double share = double(flagged) / double(r.size());
+        // Lag-1 autocorrelation of the residuals that are not flagged: near 0 when the rest is
+        // noise around the model, near 1 when the model itself misses structure (a DEM trace's
+        // impact transient); then the flagged samples are that structure, not bad data.
+        double num = 0.0, den = 0.0;
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          if (mask[i] == 0.0) continue;
+          den += r[i] * r[i];
+          if (i + 1 < r.size() && mask[i + 1] != 0.0) num += r[i] * r[i + 1];
+        }
+        const double rho = den > 0.0 ? num / den : 0.0;
+        const bool drop = share <= 0.05 && rho < 0.8;
+        fit.warnings.push_back(
+            std::to_string(flagged) + " samples (" + short_number(100.0 * share, 2) +
+            " %) lie more than 8 robust sigmas off the fit (outliers?)" +
+            (drop ? std::string(": they were left out of the final polish")
+             : share > 0.05
+                 ? std::string(": too many to leave out, so the model may simply not fit; "
+                               "check the trace")
+                 : ": kept, since the other residuals are correlated (" + short_number(rho, 2) +
+                       ") and the model's own misfit may be at fault"));
+        if (drop) {
+          full.set_mask(std::move(mask));
+          const double n_kept = double(full.count());
+          const ResidualFunction kept = [&](std::span<const double> u, std::vector<double>& out) {
+            if (!full.residuals(fit.family.from_unit(u), out)) return false;
+            const double scale = 1.0 / std::sqrt(n_kept);
+            for (double& x : out) x *= scale;
+            return true;
+          };
+          SearchOptions polish = options.local;
+          const auto again =
+              polish.algorithm == "LM"
+                  ? levenberg_marquardt(kept, best.x, {.max_evaluations = polish.max_evaluations})
+                  : minimise_in_unit_box(
+                        [&](std::span<const double> u) {
+                          return full.rss(fit.family.from_unit(u)) / n_kept;
+                        },
+                        best.x, polish);
+          fit.evaluations += again.evaluations;
+          best = again;
+        }
+      }
+    }
+  }
   fit.theta = fit.family.from_unit(best.x);
   fit.rss = full.rss(fit.theta);
   fit.residuals = full.count();

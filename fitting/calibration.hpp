@@ -71,6 +71,7 @@ struct CandidateFit {
   double rss = 0.0;           // weighted sum of squared residuals of the route's objective
   std::size_t residuals = 0;  // their number
   double aic = 0.0, bic = 0.0;
+  double sigma_inflation = 1.0;  // factor on every σ for correlated residuals (1: white)
   int evaluations = 0;  // objective evaluations, both stages
   double seconds = 0.0;
   std::string global_status, local_status;

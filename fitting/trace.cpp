@@ -77,6 +77,38 @@ Trace subsample(const Trace& trace, std::size_t count) {
   });
 }
 
+std::vector<double> speed_or_derivative(const Trace& t) {
+  if (t.has_speed()) return t.v;
+  std::vector<double> out(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
+    out[i] = b > a ? (t.z[b] - t.z[a]) / (t.t[b] - t.t[a]) : 0.0;
+  }
+  return out;
+}
+
+std::size_t rest_index(const Trace& trace, double rest_fraction) {
+  const auto v = speed_or_derivative(trace);
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i] <= rest_fraction * trace.v0) return i;
+  return v.size();
+}
+
+Trace subsample_motion(const Trace& trace, std::size_t count) {
+  const std::size_t n = trace.size();
+  if (count >= n || count < 4) return subsample(trace, count);
+  const std::size_t rest = rest_index(trace);
+  if (rest + 1 >= n) return subsample(trace, count);
+  const std::size_t tail = std::min(n - rest, std::max<std::size_t>(2, count / 10));
+  const std::size_t head = std::min(rest + 1, count - tail);
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < head; ++i) rows.push_back(head > 1 ? i * rest / (head - 1) : 0);
+  for (std::size_t i = 1; i <= tail; ++i) rows.push_back(rest + i * (n - 1 - rest) / tail);
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return select(trace, rows.size(),
+                [&](const std::vector<double>& c, std::size_t i) { return c[rows[i]]; });
+}
+
 Trace block_average(const Trace& trace, std::size_t window) {
   const std::size_t n = trace.size();
   if (window <= 1 || n == 0) return trace;

@@ -38,6 +38,15 @@ std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows);
 // At most `count` samples, evenly spaced in index, always keeping the first and the last.
 Trace subsample(const Trace& trace, std::size_t count);
 
+// Index of the first sample at which the projectile has come to rest (speed, from the v column
+// or else from dz/dt, at or below rest_fraction × v0), or size() when it never does.
+std::size_t rest_index(const Trace& trace, double rest_fraction = 1e-3);
+// The speed at each sample: the v column, or dz/dt by central differences without one.
+std::vector<double> speed_or_derivative(const Trace& trace);
+// At most `count` samples for a coarse search: nine tenths spread evenly over the motion (up
+// to rest_index), a tenth over the rest after it, so that a long rest does not starve the
+// motion of samples. Keeps the first and the last sample.
+Trace subsample_motion(const Trace& trace, std::size_t count);
 // Means over consecutive windows of `window` samples (the time averaging of the paper's force
 // analysis). Columns that are empty stay empty.
 Trace block_average(const Trace& trace, std::size_t window);

@@ -94,6 +94,12 @@ int run(const Arguments& a) {
 
   const auto rows = gi::predict::predict(model, speeds, options);
 
+  std::size_t fallbacks = 0;
+  for (const auto& r : rows)
+    if (!r.note.empty() && fallbacks++ < 3)
+      std::cerr << fmt::format("predict_depth: warning: v0 = {} m/s: {}\n", r.v0, r.note);
+  if (fallbacks > 3)
+    std::cerr << fmt::format("predict_depth: warning: ... {} rows in all from CVODE\n", fallbacks);
   std::size_t unstopped = 0;
   for (const auto& r : rows) unstopped += !r.result.stopped();
   if (unstopped)

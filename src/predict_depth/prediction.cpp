@@ -4,6 +4,7 @@
 
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "models/depth_space_solver.hpp"
@@ -20,8 +21,17 @@ std::vector<Prediction> predict(const models::PonceletModel& model, std::span<co
   for (double v0 : speeds) {
     Prediction row;
     row.v0 = v0;
-    row.result = options.method == Method::exact ? exact.solve(model, v0, options.limits)
-                                                 : cvode->integrate(model, v0, options.limits);
+    if (options.method == Method::exact) {
+      try {
+        row.result = exact.solve(model, v0, options.limits);
+      } catch (const std::runtime_error& e) {  // the exact path gave up: integrate in time
+        if (!cvode) cvode.emplace(options.cvode);
+        row.result = cvode->integrate(model, v0, options.limits);
+        row.note = std::string(e.what()) + "; this row from CVODE";
+      }
+    } else {
+      row.result = cvode->integrate(model, v0, options.limits);
+    }
     if (options.uehara) row.uehara_depth = models::uehara_depth(*options.uehara, v0, model.gravity);
     rows.push_back(std::move(row));
   }

@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "models/cvode_integrator.hpp"
@@ -26,6 +27,7 @@ struct Prediction {
   double v0 = 0.0;
   models::ImpactResult result;
   std::optional<double> uehara_depth;
+  std::string note;  // set when the exact path failed and CVODE answered instead
 };
 
 std::vector<Prediction> predict(const models::PonceletModel& model, std::span<const double> speeds,
