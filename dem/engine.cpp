@@ -510,12 +510,27 @@ void Engine::State::fail_overlap(std::size_t k, bool wall) const {
   const double speed = std::max(vn, 1e-3);
   const double suggested =
       std::min(0.5 * dt, hertz_contact_time(meff, reff, estar, speed) / settings.steps_per_contact);
+  // Which cause: a step that lets a contact overshoot (it closes by a large part of the excess in
+  // one step), or a load beyond Hertz's small-overlap range that no step size cures (a grain
+  // pinched between the projectile and a wall closes slowly, by a tiny fraction per step).
+  // A well-resolved collision closes by ~10% of its peak overlap per step; a pinch builds its
+  // overlap over many steps, and beyond what a binary collision at this speed would reach.
+  const double per_step = vn * dt / r[a];
+  const double binary = hertz_max_overlap(meff, reff, estar, speed) / r[a];
+  const bool overshoot = per_step > 0.02 * ratio || binary >= settings.guard.max_overlap;
+  const std::string cause =
+      overshoot ? format("the time step %.3g s is too large, try dt <= %.3g s", dt, suggested)
+                : format("it closes by only %.2g%% of the radius per step, so the time step "
+                         "(%.3g s) is not the cause: the contact is loaded beyond the small "
+                         "overlaps Hertz's law assumes (a grain pinched between the projectile "
+                         "and a wall?); lower the impact speed, or raise run.max_overlap if the "
+                         "strain is acceptable",
+                         100.0 * per_step, dt);
   throw NumericalFailure(format("numerical failure at t = %.6g s (step %ld): particle %u overlaps "
-                                "%s by %.3g%% of its radius "
-                                "(guard: %.3g%%) at a normal speed of %.3g m/s; the time step %.3g "
-                                "s is too large, try dt <= %.3g s",
+                                "%s by %.3g%% of its radius (guard: %.3g%%) at a normal speed of "
+                                "%.3g m/s; %s",
                                 time, steps, id[a], with.c_str(), 100.0 * ratio,
-                                100.0 * settings.guard.max_overlap, vn, dt, suggested),
+                                100.0 * settings.guard.max_overlap, vn, cause.c_str()),
                          suggested);
 }
 

@@ -65,6 +65,12 @@ target_compile_definitions(dem_run_tool_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:d
 add_dependencies(dem_run_tool_test dem_run)
 gi_discover_thread_split(dem_run_tool_test tools 600)
 
+add_executable(dem_stress_test tools/dem_stress_test.cpp)
+target_link_libraries(dem_stress_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+target_compile_definitions(dem_stress_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:dem_run>")
+add_dependencies(dem_stress_test dem_run)
+gtest_discover_tests(dem_stress_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TIMEOUT 600)
+
 add_executable(lammps_test tools/lammps_test.cpp)
 target_link_libraries(lammps_test PRIVATE gi_dem_run gi::io gi_warnings GTest::gtest_main)
 target_compile_definitions(lammps_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:dem_run>"

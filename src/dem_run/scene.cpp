@@ -190,6 +190,7 @@ dem::EngineSettings Scene::engine_settings(double expected_speed, int threads) c
   s.threads = threads;
   s.min_particles_per_thread = run.min_particles_per_thread;
   s.damping_in_spring = run.damping_in_spring;
+  s.guard.max_overlap = run.max_overlap;
   s.sleep = sleep;
   return s;
 }
@@ -297,9 +298,14 @@ Scene parse_scene(const std::string& text, const std::string& source,
                        "expected \"spring\" (the spring alone holds mu F_n when sliding) or "
                        "\"spring+damping\" (LAMMPS's rule, for comparisons)");
     sc.run.damping_in_spring = cap == "spring+damping";
+    sc.run.max_overlap = r.number("max_overlap", sc.run.max_overlap);
+    if (!(sc.run.max_overlap > 0.0 && sc.run.max_overlap <= 0.5))
+      fail(source, "run.max_overlap", sc.run.max_overlap,
+           "expected a fraction of the smaller radius in (0, 0.5] (Hertz's law assumes small "
+           "overlaps)");
     r.finish(
         "dt, steps_per_contact, t_max, stop_ratio, hold, threads, min_particles_per_thread, "
-        "coulomb_truncation");
+        "coulomb_truncation, max_overlap");
   }
   {
     // Off by default for impacts: on s1 it moved t_stop by 41% (docs/benchmarks.md); bed

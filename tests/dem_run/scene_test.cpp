@@ -88,6 +88,7 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"bed.height=0.03"}, "exactly one of grains"},  // both grains and height
       {{"frobnicate=1"}, "frobnicate"},                // unknown table
       {{"sleep.enabled=3"}, "sleep.enabled"},          // wrong type
+      {{"run.max_overlap=0.7"}, "run.max_overlap"},    // beyond small strain
   };
   for (const Case& c : cases) {
     const std::string what = rejection(kBase, c.overrides);
