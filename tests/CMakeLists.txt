@@ -77,3 +77,7 @@ target_compile_definitions(lammps_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:dem_run
                            GI_PONCELET_FIT="$<TARGET_FILE:poncelet_fit>")
 add_dependencies(lammps_test dem_run poncelet_fit)
 gtest_discover_tests(lammps_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TIMEOUT 600)
+
+# The paper-reproduction pipeline end to end on the small scene (about 3 minutes on one core).
+add_test(NAME ReproducePaperSmallScale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/reproduce_paper_test.sh)
+set_tests_properties(ReproducePaperSmallScale PROPERTIES LABELS tools TIMEOUT 900)

@@ -1,0 +1,503 @@
+#!/usr/bin/python3
+"""The report of scripts/reproduce-paper: figures read from the HDF5 outputs beside the paper's
+statements (Tiwari, Krishna Mohan & Sen, PRE 90, 062202, 2014), a summary of the numbers
+(summary.json) and report.md. Uses Debian's python3-h5py, python3-numpy, python3-matplotlib.
+
+    paper_report.py OUT [--scale paper|small] [--reference DIR]
+
+With --reference, the results that matter are also copied, small, to DIR (for data/reference/):
+summary.json, report.md, the figures, and each impact's trace downsampled to 400 rows (CSV
+t,z,v,F,F_avg with '# key=value' metadata lines that poncelet_fit reads).
+
+OUT holds bed/bed.h5, D10/impact-v*.h5, D5/impact-v*.h5, fit/*.json, fit/*-predicted.csv and
+timings.csv as reproduce-paper writes them; missing parts are reported as missing.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import re
+import sys
+import tomllib
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+PAPER = {
+    "packing_fraction": 0.5644,
+    "coordination_mean": 4.6,
+    "height": 0.085,
+    "h_early": 9.1,
+    "h_late": 3.3,
+    "snapshot_times": [3.06e-5, 1.01e-3, 1.20e-3, 4.87e-3],
+}
+
+
+def attr(f, name, default=None):
+    if name not in f.attrs:
+        return default
+    v = f.attrs[name]
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.ndarray) and v.size == 1:
+        return v.item()
+    return v
+
+
+def speed_of(path):
+    m = re.search(r"impact-v([0-9p]+)\.h5$", path)
+    return float(m.group(1).replace("p", ".")) if m else math.nan
+
+
+def load_impacts(folder):
+    out = []
+    for path in sorted(glob.glob(os.path.join(folder, "impact-v*.h5")), key=speed_of):
+        if "-lammps" in path:
+            continue
+        with h5py.File(path, "r") as f:
+            tr = f["trace"]
+            item = {
+                "path": path,
+                "v0": float(attr(f, "v0")),
+                "mass": float(attr(f, "mass")),
+                "diameter": float(attr(f, "diameter")),
+                "g": float(attr(f, "g", 9.81)),
+                "depth": float(attr(f, "depth")),
+                "t_stop": float(attr(f, "t_stop")),
+                "ended": attr(f, "ended"),
+                "wall": float(attr(f, "wall_seconds", math.nan)),
+                "scene": attr(f, "scene", ""),
+                "t": tr["t"][:],
+                "z": tr["z"][:],
+                "v": tr["v"][:],
+                "F": tr["F"][:],
+                "F_avg": tr["F_avg"][:] if "F_avg" in tr else tr["F"][:],
+                "snapshots": [],
+            }
+            if "snapshots" in f:
+                for key in sorted(f["snapshots"], key=int):
+                    s = f["snapshots"][key]
+                    if "contacts" not in s:
+                        continue
+                    item["snapshots"].append(
+                        {
+                            "time": float(attr(s, "time")),
+                            "a": s["contacts/a"][:],
+                            "b": s["contacts/b"][:],
+                            "fn": s["contacts/normal_force"][:],
+                        }
+                    )
+        out.append(item)
+    return out
+
+
+def grain_material(scene_text):
+    """Density and friction of the bed's grains from the scene TOML stored in the files."""
+    try:
+        scene = tomllib.loads(scene_text)
+        name = scene["bed"]["material"]
+        m = scene["materials"][name]
+        return float(m["density"]), float(m["friction"])
+    except (KeyError, tomllib.TOMLDecodeError, TypeError):
+        return 1520.0, 0.45
+
+
+def uehara(mu, rho_p, rho_g, D, H):
+    return 0.14 / mu * math.sqrt(rho_p / rho_g) * D ** (2 / 3) * np.asarray(H) ** (1 / 3)
+
+
+def num(x, spec=".3g"):
+    """x formatted, or an en dash when it is missing, null (a JSON inf) or NaN."""
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    return format(x, spec)
+
+
+def rel(a, b):
+    return a / b - 1.0
+
+
+def save(fig, out, name):
+    path = os.path.join(out, "figures", name)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return os.path.join("figures", name)
+
+
+def fig1_bed(bed_path, out, summary, lines):
+    lines.append("## Fig. 1: the bed\n")
+    if not os.path.exists(bed_path):
+        lines.append("*(no bed yet: run `scripts/reproduce-paper --parts bed`)*\n")
+        return None
+    with h5py.File(bed_path, "r") as f:
+        hist = f["coordination_histogram"][:].astype(float)
+        packing = float(attr(f, "packing_fraction"))
+        packing_err = float(attr(f, "packing_fraction_error", 0.0))
+        mean = float(attr(f, "coordination_mean"))
+        height = float(attr(f, "height"))
+        grains = int(attr(f, "grains"))
+        settle = float(attr(f, "settle_time", math.nan))
+        note = attr(f, "softening_note", "")
+        scene = attr(f, "scene", "")
+    n = np.arange(len(hist))
+    p = hist / hist.sum()
+    sd = math.sqrt(float((p * (n - mean) ** 2).sum()))
+    fig, ax = plt.subplots(figsize=(5, 3.4))
+    ax.bar(n, p, color="#7aa6c2", label="this bed")
+    xs = np.linspace(0, n[-1], 200)
+    ax.plot(xs, np.exp(-0.5 * ((xs - mean) / sd) ** 2) / (sd * math.sqrt(2 * math.pi)), "k-",
+            label=f"Gaussian, mean {mean:.2f}, sd {sd:.2f}")
+    ax.axvline(PAPER["coordination_mean"], color="r", ls="--", label="paper: mean 4.6")
+    ax.set_xlabel("coordination number $n_c$")
+    ax.set_ylabel("$f(n_c)$")
+    ax.legend(fontsize=8)
+    figure = save(fig, out, "fig1-coordination.png")
+    summary["bed"] = {"grains": grains, "height": height, "packing_fraction": packing,
+                      "packing_fraction_error": packing_err, "coordination_mean": mean,
+                      "coordination_sd": sd, "settle_time": settle}
+    lines += [
+        f"![coordination]({figure})\n",
+        "| quantity | this bed | paper | difference |",
+        "| --- | --- | --- | --- |",
+        f"| grains | {grains} | 123 758 | {rel(grains, 123758):+.1%} |",
+        f"| bed height | {height * 100:.2f} cm | 8.5 cm | {rel(height, PAPER['height']):+.1%} |",
+        f"| packing fraction (core) | {packing:.2%} ± {packing_err:.2%} | 56.44 % | "
+        f"{(packing - PAPER['packing_fraction']) * 100:+.2f} points |",
+        f"| mean coordination | {mean:.2f} (sd {sd:.2f}) | ≈ 4.6, Gaussian | "
+        f"{rel(mean, PAPER['coordination_mean']):+.1%} |",
+        "",
+        f"Deposition: {note or 'see the bed file'}; simulated settling time {settle:.3f} s.\n",
+    ]
+    return scene
+
+
+def fig2_dynamics(d10, d5, out, summary, lines):
+    lines.append("## Fig. 2: z(t), v(t), t_stop(v0) and the averaged force\n")
+    if not d10:
+        lines.append("*(no D = 10 d_g impacts yet)*\n")
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    shown = [i for i in d10 if i["v0"] in (1.0, 3.0, 6.0, 8.0)] or d10[:4]
+    for i in shown:
+        axes[0].plot(i["t"], i["z"] * 1e3, label=f"{i['v0']:g} m/s")
+        axes[1].plot(i["t"], i["v"], label=f"{i['v0']:g} m/s")
+    axes[0].set(xlabel="t (s)", ylabel="z (mm)", title="(a) depth")
+    axes[1].set(xlabel="t (s)", ylabel="v (m/s)", title="(b) speed")
+    axes[0].legend(fontsize=8)
+    for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
+        if group:
+            axes[2].plot([i["v0"] for i in group], [i["t_stop"] * 1e3 for i in group], mark + "-",
+                         label=label)
+    axes[2].set(xlabel="$v_0$ (m/s)", ylabel="$t_{stop}$ (ms)", title="(b, inset) stopping time")
+    axes[2].legend(fontsize=8)
+    figure = save(fig, out, "fig2-dynamics.png")
+    lines.append(f"![dynamics]({figure})\n")
+    fast = [i["t_stop"] for i in d10 if i["v0"] >= 2]
+    if len(fast) >= 2:
+        spread = float(np.std(fast) / np.mean(fast))
+        summary["t_stop_spread_v0_ge_2"] = spread
+        lines.append(
+            f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
+            f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
+            f"{spread:.1%}); at 1 m/s "
+            + (f"{d10[0]['t_stop'] * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
+    ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5 if i["ended"] != "rest"]
+    if ended:
+        lines.append("Impacts that reached t_max before rest: " + ", ".join(ended) + ".\n")
+    five = [i for i in d10 if i["v0"] == 5.0] or d10[len(d10) // 2:len(d10) // 2 + 1]
+    if five:
+        i = five[0]
+        fig, ax = plt.subplots(figsize=(6, 3.4))
+        ax.plot(i["t"], i["F_avg"] / np.max(i["F_avg"]), "k-", lw=1)
+        ax.set(xlabel="t (s)", ylabel=r"$\langle F'_n \rangle$",
+               title=f"(c) averaged force / its maximum, v0 = {i['v0']:g} m/s")
+        inset = ax.inset_axes([0.45, 0.4, 0.5, 0.5])
+        late = (i["t"] > 0.005) & (i["t"] < 0.03)
+        inset.plot(i["t"][late], (i["F_avg"] / np.max(i["F_avg"]))[late], "k-", lw=0.8)
+        inset.tick_params(labelsize=7)
+        figure = save(fig, out, "fig2c-force.png")
+        lines.append(f"![force]({figure})\n")
+        lines.append("Paper: a large force right after impact, then a slowly decaying plateau "
+                     "(5–25 ms), then a small force.\n")
+
+
+def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
+    lines.append("## Fig. 3: depth against the total drop height H = v0²/2g + d\n")
+    if not (d10 or d5):
+        lines.append("*(no impacts yet)*\n")
+        return
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    rows = []
+    for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
+        if not group:
+            continue
+        D = group[0]["diameter"]
+        rho_p = group[0]["mass"] / (math.pi / 6 * D ** 3)
+        H = np.array([i["v0"] ** 2 / (2 * i["g"]) + i["depth"] for i in group])
+        d = np.array([i["depth"] for i in group])
+        line = ax.loglog(H, d * 1e3, mark, mfc="none", label=label)[0]
+        Hs = np.geomspace(H.min() * 0.8, H.max() * 1.2, 50)
+        ax.loglog(Hs, uehara(mu, rho_p, rho_g, D, Hs) * 1e3, "--", color=line.get_color(),
+                  label=f"Uehara, {label}")
+        slope = float(np.polyfit(np.log(H), np.log(d), 1)[0]) if len(H) > 1 else math.nan
+        low = H <= np.median(H)
+        slope_low = float(np.polyfit(np.log(H[low]), np.log(d[low]), 1)[0]) if low.sum() > 1 else math.nan
+        for i, h_ in zip(group, H):
+            rows.append((label, i["v0"], h_, i["depth"], float(uehara(mu, rho_p, rho_g, D, h_))))
+        summary.setdefault("scaling", {})[label] = {"slope": slope, "slope_small_H": slope_low,
+                                                    "rho_p": rho_p, "D": D}
+    ax.set(xlabel="H (m)", ylabel="d (mm)")
+    ax.legend(fontsize=8)
+    figure = save(fig, out, "fig3-scaling.png")
+    lines.append(f"![scaling]({figure})\n")
+    lines += ["| size | v0 (m/s) | H (m) | d (mm) | Uehara (mm) | d / Uehara |",
+              "| --- | --- | --- | --- | --- | --- |"]
+    for label, v0, h_, d, u in rows:
+        lines.append(f"| {label} | {v0:g} | {h_:.4f} | {d * 1e3:.2f} | {u * 1e3:.2f} | {d / u:.2f} |")
+    lines.append("")
+    for label, s in summary.get("scaling", {}).items():
+        lines.append(f"{label}: log–log slope of d(H) {s['slope']:.3f} over all H, "
+                     f"{s['slope_small_H']:.3f} over the lower half (Uehara: 1/3).")
+    lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
+                 "for the smaller projectile.\n")
+
+
+def two_regime_linear(model_json):
+    """(h1, h2, z_s, k) of the two-regime + linear candidate of a poncelet_fit model file."""
+    if not os.path.exists(model_json):
+        return None
+    with open(model_json) as fh:
+        data = json.load(fh)
+    for c in data.get("candidates", []):
+        if c.get("h") == "two-regime" and c.get("f") == "linear":
+            m = c["model"]
+            return m["h"]["h1"], m["h"]["h2"], m["h"]["z_s"], m["f"]["k"]
+    return None
+
+
+def fig4_force(d10, fit10, out, summary, lines):
+    lines.append("## Fig. 4: the averaged force against the speed\n")
+    if not d10 or fit10 is None:
+        lines.append("*(needs the D = 10 d_g impacts and their fit)*\n")
+        return
+    h1, h2, z_s, k = fit10
+    z, v, F = (np.concatenate([i[key] for i in d10]) for key in ("z", "v", "F_avg"))
+    moving = v > 0.02 * np.concatenate([np.full(len(i["v"]), i["v0"]) for i in d10])
+    z, v, F = z[moving], v[moving], F[moving]
+    early, late = z < z_s, z >= z_s
+
+    def coefficient(mask, force):
+        return float((force[mask] * v[mask] ** 2).sum() / (v[mask] ** 4).sum()) if mask.any() else math.nan
+
+    c_early, c_late = coefficient(early, F), coefficient(late, F)
+    c_early_k, c_late_k = coefficient(early, F - k * z), coefficient(late, F - k * z)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    vs = np.geomspace(max(v.min(), 1e-2), v.max(), 100)
+    for ax, force, (ce, cl), title in ((axes[0], F, (c_early, c_late), r"(a) $\langle F_n\rangle$"),
+                                       (axes[1], F - k * z, (c_early_k, c_late_k),
+                                        r"(b) $\langle F_n\rangle - k z$")):
+        ax.semilogx(v[early], force[early], ".", ms=1, alpha=0.3, label="z < z_s")
+        ax.semilogx(v[late], force[late], ".", ms=1, alpha=0.3, label="z ≥ z_s")
+        ax.semilogx(vs, ce * vs ** 2, "k--", lw=1, label=f"{ce:.2f} v²")
+        ax.semilogx(vs, cl * vs ** 2, "k:", lw=1, label=f"{cl:.2f} v²")
+        ax.set(xlabel="v (m/s)", ylabel="N", title=title)
+        ax.legend(fontsize=7, markerscale=8)
+    figure = save(fig, out, "fig4-force-speed.png")
+    summary["force_coefficients"] = {"early": c_early, "late": c_late, "early_minus_kz": c_early_k,
+                                     "late_minus_kz": c_late_k, "z_s": z_s, "k": k,
+                                     "fit_h1": h1, "fit_h2": h2}
+    ratio = c_early_k / c_late_k if c_late_k else math.nan
+    lines += [
+        f"![force-speed]({figure})\n",
+        "The regimes are split at the two-regime fit's switch depth z_s = "
+        f"{z_s * 1e3:.2f} mm; k = {k:.1f} N/m from the same fit.\n",
+        "| coefficient of v² (kg/m) | early (z < z_s) | late (z ≥ z_s) | ratio |",
+        "| --- | --- | --- | --- |",
+        f"| least squares on ⟨F⟩ | {c_early:.3f} | {c_late:.3f} | {c_early / c_late:.2f} |",
+        f"| least squares on ⟨F⟩ − k z | {c_early_k:.3f} | {c_late_k:.3f} | {ratio:.2f} |",
+        f"| two-regime + linear fit (h1, h2) | {h1:.3f} | {h2:.3f} | {h1 / h2 if h2 else math.nan:.2f} |",
+        f"| paper | ≈ 9.1 | ≈ 3.3 | 2.76 |",
+        "",
+    ]
+
+
+def fig5_regimes(d10, fit10, out, summary, lines):
+    lines.append("## Fig. 5: v(z) with the regime boundaries, and the force chains\n")
+    five = [i for i in d10 if i["snapshots"]]
+    if not five or fit10 is None:
+        lines.append("*(needs the D = 10 d_g impact with snapshots and the fit)*\n")
+        return
+    i = five[0]
+    h1, h2, z_s, k = fit10
+    fig, ax = plt.subplots(figsize=(6, 3.4))
+    ax.plot(i["z"] * 1e3, i["v"], "k-", lw=1)
+    ax.axvline(z_s * 1e3, color="r", ls="--", label=f"z_s = {z_s * 1e3:.2f} mm (h1 → h2)")
+    # Where the depth term overtakes the speed term, k z = h2 v²: the third regime.
+    third = np.nonzero((k * i["z"] > h2 * i["v"] ** 2) & (i["z"] > z_s))[0]
+    if len(third):
+        z3 = i["z"][third[0]]
+        ax.axvline(z3 * 1e3, color="b", ls="--", label=f"k z = h2 v² at {z3 * 1e3:.1f} mm")
+        summary["third_regime_depth"] = float(z3)
+    ax.set(xlabel="z (mm)", ylabel="v (m/s)", title=f"v0 = {i['v0']:g} m/s")
+    ax.legend(fontsize=8)
+    top = save(fig, out, "fig5-v-of-z.png")
+    snaps = i["snapshots"]
+    fig, axes = plt.subplots(1, len(snaps), figsize=(3.4 * len(snaps), 3.4), squeeze=False)
+    for ax, s in zip(axes[0], snaps):
+        fn = s["fn"]
+        if len(fn) == 0:
+            continue
+        rel_f = fn / fn.max()
+        order = np.argsort(rel_f)
+        cmap = plt.get_cmap("inferno_r")
+        for j in order:
+            a, b = s["a"][j], s["b"][j]
+            ax.plot([a[0], b[0]], [a[2], b[2]], "-", color=cmap(rel_f[j]), lw=0.3 + 2.0 * rel_f[j])
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {s['time']:.3g} s", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    chains = save(fig, out, "fig5-force-chains.png")
+    lines += [f"![v of z]({top})\n", f"![force chains]({chains})\n",
+              "Force chains: contacts in a slab through the impact axis, x–z plane, width and "
+              "colour by the normal force over its maximum at that instant (the paper's Fig. 5 "
+              "bottom, at its four times).\n"]
+
+
+def model_table(fit_json, label, lines):
+    if not os.path.exists(fit_json):
+        return None
+    with open(fit_json) as fh:
+        data = json.load(fh)
+    lines += [f"### {label}: every h × f form, joint fit, best BIC first\n",
+              "| h + f | parameters | BIC | rms z (mm) | depth fit / DEM (mm, first trace) |",
+              "| --- | --- | --- | --- | --- |"]
+    for c in data.get("candidates", []):
+        params = ", ".join(f"{n.split('.')[-1]} = {num(p.get('value'), '.4g')} ± {num(p.get('sigma'), '.2g')}"
+                           + ("" if p.get("identifiable", True) else " (n.i.)")
+                           for n, p in c.get("parameters", {}).items())
+        traces = c.get("per_trace") or [{}]
+        t0 = traces[0]
+        mm = lambda x: None if x is None else 1e3 * x  # noqa: E731
+        stopped = t0.get("model_stopped", True)
+        lines.append(f"| {c['h']} + {c['f']} | {params} | {num(c.get('bic'), '.1f')} | "
+                     f"{num(mm(t0.get('rms_z')), '.3f')} | "
+                     f"{num(mm(t0.get('model_depth')), '.2f') if stopped else 'no stop'} / "
+                     f"{num(mm(t0.get('trace_depth')), '.2f')} |")
+    lines.append("")
+    return data
+
+
+def predictions(out_dir, group, label, summary, lines):
+    path = os.path.join(out_dir, "fit", f"{label}-predicted.csv")
+    if not os.path.exists(path) or not group:
+        return
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    v = np.array([float(r["v0"]) for r in rows])
+    d = np.array([float(r["depth"]) for r in rows])
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    ax.plot(v, d * 1e3, "-", label="predict_depth (best model)")
+    ax.plot([i["v0"] for i in group], [i["depth"] * 1e3 for i in group], "o", mfc="none",
+            label="dem_run")
+    ax.set(xlabel="$v_0$ (m/s)", ylabel="depth (mm)", title=label)
+    ax.legend(fontsize=8)
+    figure = save(fig, out_dir, f"predict-{label}.png")
+    lines += [f"![prediction]({figure})\n", "| v0 (m/s) | model (mm) | DEM (mm) | difference |",
+              "| --- | --- | --- | --- |"]
+    errs = []
+    for i in group:
+        m = float(np.interp(i["v0"], v, d))
+        errs.append(abs(m / i["depth"] - 1))
+        lines.append(f"| {i['v0']:g} | {m * 1e3:.2f} | {i['depth'] * 1e3:.2f} | {m / i['depth'] - 1:+.1%} |")
+    summary.setdefault("prediction_error", {})[label] = float(max(errs))
+    lines.append("\n(The model is interpolated on its 0.5–20 m/s grid; speeds between and beyond "
+                 "the simulated ones are in the figure.)\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--scale", default="paper")
+    ap.add_argument("--reference", help="also write the small reference copy here")
+    a = ap.parse_args()
+    out = a.out
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    summary, lines = {"scale": a.scale}, []
+    lines += [f"# Drag-force regimes in granular impact, reproduced ({a.scale} scale)\n",
+              "Tiwari, Krishna Mohan & Sen, Phys. Rev. E 90, 062202 (2014), rerun with this "
+              "toolkit by `scripts/reproduce-paper`"
+              + (" on the small test scene (not the paper's bed: the pipeline, not the physics)"
+                 if a.scale != "paper" else "") + ".\n"]
+    scene = fig1_bed(os.path.join(out, "bed", "bed.h5"), out, summary, lines)
+    d10, d5 = load_impacts(os.path.join(out, "D10")), load_impacts(os.path.join(out, "D5"))
+    rho_g, mu = grain_material(scene or (d10 or d5 or [{"scene": ""}])[0]["scene"])
+    fig2_dynamics(d10, d5, out, summary, lines)
+    fig3_scaling(d10, d5, rho_g, mu, out, summary, lines)
+    fit10 = two_regime_linear(os.path.join(out, "fit", "D10-model.json"))
+    fig4_force(d10, fit10, out, summary, lines)
+    fig5_regimes(d10, fit10, out, summary, lines)
+    lines.append("## Model comparison and predictions\n")
+    for label, group in (("D10", d10), ("D5", d5)):
+        model_table(os.path.join(out, "fit", f"{label}-model.json"), label, lines)
+        predictions(out, group, label, summary, lines)
+    timings = os.path.join(out, "timings.csv")
+    if os.path.exists(timings):
+        with open(timings) as fh:
+            rows = list(csv.DictReader(fh))
+        lines += ["## How long each part took (wall time on this machine)\n",
+                  "| part | item | seconds | finished |", "| --- | --- | --- | --- |"]
+        lines += [f"| {r['part']} | {r['item']} | {r['seconds']} | {r['finished']} |" for r in rows]
+        lines.append("")
+    summary["impacts"] = [{"D": i["diameter"], "v0": i["v0"], "depth": i["depth"],
+                           "t_stop": i["t_stop"], "ended": i["ended"], "wall_seconds": i["wall"]}
+                          for i in d10 + d5]
+    with open(os.path.join(out, "summary.json"), "w") as fh:
+        json.dump(summary, fh, indent=1)
+    with open(os.path.join(out, "report.md"), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    print(f"paper_report: {os.path.join(out, 'report.md')} ({len(d10)} + {len(d5)} impacts)")
+    if a.reference:
+        write_reference(a.reference, out, d10, d5)
+
+
+def write_reference(ref, out, d10, d5):
+    """summary.json, report.md, figures and 400-row traces: a few hundred kB in all."""
+    import shutil
+
+    os.makedirs(os.path.join(ref, "figures"), exist_ok=True)
+    os.makedirs(os.path.join(ref, "traces"), exist_ok=True)
+    for name in ("summary.json", "report.md", "timings.csv"):
+        if os.path.exists(os.path.join(out, name)):
+            shutil.copy(os.path.join(out, name), os.path.join(ref, name))
+    for path in glob.glob(os.path.join(out, "figures", "*.png")):
+        shutil.copy(path, os.path.join(ref, "figures"))
+    for label, group in (("D10", d10), ("D5", d5)):
+        for i in group:
+            rows = np.unique(np.linspace(0, len(i["t"]) - 1, 400).round().astype(int))
+            name = f"{label}-v{i['v0']:g}.csv".replace(".", "p", 1) if "." in f"{i['v0']:g}" \
+                else f"{label}-v{i['v0']:g}.csv"
+            with open(os.path.join(ref, "traces", name), "w") as fh:
+                fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
+                         f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
+                         f"# t_stop={i['t_stop']!r}\n# source={os.path.basename(i['path'])}\n")
+                fh.write("t,z,v,F,F_avg\n")
+                for k in rows:
+                    fh.write(f"{i['t'][k]!r},{i['z'][k]!r},{i['v'][k]!r},{i['F'][k]!r},"
+                             f"{i['F_avg'][k]!r}\n")
+    print(f"paper_report: reference copy in {ref}")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except (OSError, KeyError, ValueError, TypeError, IndexError) as e:
+        print(f"paper_report: error: {type(e).__name__}: {e} (is {sys.argv[1:]} a complete "
+              "reproduce-paper folder?)", file=sys.stderr)
+        sys.exit(2)

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# scripts/reproduce-paper end to end on the small scene: every part runs, the report has each of
+# the paper's figures and tables, the summary's numbers are finite, and a second run resumes
+# (it skips every finished impact and fit instead of redoing them).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" --reference "$out/ref" \
+  >"$out/log" 2>&1 || { tail -20 "$out/log"; fail "reproduce-paper exited non-zero"; }
+report=$out/r/report.md
+for section in "Fig. 1" "Fig. 2" "Fig. 3" "Fig. 4" "Fig. 5" "Model comparison" "How long each part took"; do
+  grep -q "## $section" "$report" || fail "report lacks '$section'"
+done
+for fig in fig1-coordination fig2-dynamics fig2c-force fig3-scaling fig4-force-speed \
+           fig5-v-of-z fig5-force-chains predict-D10 predict-D5; do
+  [ -s "$out/r/figures/$fig.png" ] || fail "missing figure $fig.png"
+  grep -q "figures/$fig.png" "$report" || fail "report does not show $fig.png"
+done
+grep -qiw "nan" "$report" && fail "a NaN in the report"
+/usr/bin/python3 - "$out/r/summary.json" <<'PY' || fail "summary.json"
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+assert len(s["impacts"]) == 7, s["impacts"]
+for i in s["impacts"]:
+    assert math.isfinite(i["depth"]) and i["depth"] > 0 and math.isfinite(i["t_stop"]), i
+b = s["bed"]
+assert 0.5 < b["packing_fraction"] < 0.66 and 3 < b["coordination_mean"] < 7, b
+for k, v in s["force_coefficients"].items():
+    assert math.isfinite(v), (k, v)
+PY
+[ "$(ls "$out/ref/traces" | wc -l)" = 7 ] || fail "reference traces"
+# Resume: nothing left to do but the report.
+"$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" >"$out/log2" 2>&1
+[ "$(grep -c 'done (' "$out/log2")" = 7 ] || { cat "$out/log2"; fail "the second run did not skip the 7 impacts"; }
+grep -q "is up to date" "$out/log2" || fail "the second run refitted unchanged traces"
+echo "reproduce-paper small: ok"
