@@ -1,7 +1,8 @@
 // Calibration cost against parameter error: each route and algorithm pair on a 5000-sample
 // trace of the two-regime h with linear f (h1 = 1.6, h2 = 0.55 kg/m, z_s = 12 mm, k = 60 N/m,
 // m = 0.0509 kg, v0 = 3 m/s), clean and with noise (20 µm in z, 2 mm/s in v, 5 mN in F).
-// Run: scripts/run-bench fitting.
+// Run: scripts/run-bench fitting. `fitting_bench --write-traces DIR` writes the two traces as
+// CSV (DIR/clean.csv, DIR/noisy.csv) for bench/scipy_fit.py, the SciPy comparison.
 
 #include <fmt/format.h>
 
@@ -13,10 +14,11 @@
 
 #include "fitting/calibration.hpp"
 #include "fitting/synthetic_trace.hpp"
+#include "src/io/trace_file.hpp"
 
 using namespace gi;
 
-int main() {
+int main(int argc, char** argv) {
   const std::vector<double> truth = {1.6, 0.55, 0.012, 60.0};
   const fitting::ModelFamily family("two-regime", "linear");
   const auto model = family.model(truth, 0.0509, 9.81);
@@ -30,6 +32,10 @@ int main() {
        fitting::synthesize_trace(
            model, 3.0,
            {.samples = 5000, .noise_z = 2e-5, .noise_v = 2e-3, .noise_F = 5e-3, .seed = 1})}};
+  if (argc == 3 && std::string(argv[1]) == "--write-traces") {
+    for (const auto& c : traces) io::write_trace_csv(std::string(argv[2]) + "/" + c.name + ".csv", c.trace);
+    return 0;
+  }
   struct Setup {
     fitting::Route route;
     std::string global, local;
