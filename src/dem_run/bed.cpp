@@ -55,9 +55,27 @@ class Grid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
 
-double kinetic_per_grain(const dem::Engine& e, std::size_t grains) {
-  const dem::Energies en = e.energies();
-  return (en.translational + en.rotational) / static_cast<double>(grains);
+// Mean kinetic energy per grain (translation + rotation) over all but the most energetic
+// 0.1 % of the grains. Nothing in Hertz–Mindlin resists rolling, so a few spheres on the pile's
+// surface roll on for tens of milliseconds (measured: 11–17 of 800 grains carried the energy of
+// the small bed's last 70 ms); left in, a handful of them decide when 10^5 grains are at rest.
+// Below 1000 grains nothing is left out.
+double kinetic_per_grain(const dem::Engine& e, const Scene& scene) {
+  const auto specs = e.particle_specs();
+  std::vector<double> k(specs.size());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto& g = specs[i];
+    const double m =
+        scene.materials[g.material].density * std::numbers::pi / 6.0 * 8.0 * g.radius * g.radius * g.radius;
+    const double inertia = 0.4 * m * g.radius * g.radius;
+    k[i] = 0.5 * m * dem::norm2(g.velocity) + 0.5 * inertia * dem::norm2(g.spin);
+  }
+  const std::size_t trim = specs.size() / 1000;
+  if (trim > 0)
+    std::nth_element(k.begin(), k.begin() + std::ptrdiff_t(trim), k.end(), std::greater<>());
+  double sum = 0.0;
+  for (std::size_t i = trim; i < k.size(); ++i) sum += k[i];
+  return k.size() > trim ? sum / static_cast<double>(k.size() - trim) : 0.0;
 }
 
 }  // namespace
@@ -222,7 +240,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
     double ke = 0.0;
     while (true) {
       e.run(chunk);
-      ke = kinetic_per_grain(e, grains.size());
+      ke = kinetic_per_grain(e, scene);
       if (progress) {
         std::ostringstream m;
         m << "bed: " << phase << ", t = " << (e.time() - t0) * 1e3
@@ -254,12 +272,25 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
                           : dem::Engine::automatic_time_step(table, scene.walls(), grains,
                                                              s.expected_speed, s.steps_per_contact);
     e.set_materials(std::move(table), dt);
+    // Each 4x step releases the softened overlaps' excess energy as a breathing of the whole
+    // column (period ~6 ms on the paper bed) that the relax drag (100/s) takes ~20 ms to damp;
+    // a drag near critical for it damps it in a few ms.
+    if (b.stiffening_damping > 0.0) e.set_viscous_damping(b.stiffening_damping);
     std::ostringstream phase;
     phase << "stiffening to E/" << factor;
     bed.at_rest = relax(std::max(0.02, 0.25 * b.settle_time_max), 1e-3, phase.str());
   }
+  if (bed.at_rest && b.softening > 1.0 && b.stiffening_damping > b.relax_damping) {
+    // Under a strong drag a pile that still creeps can move slowly enough to pass the energy
+    // test (its speed is the unbalanced force over m γ): the bed must also pass it for 2 ms under
+    // the deposition's own drag. (Not without any drag: with no rolling resistance a few surface
+    // grains then roll on for tens of ms, measured on the small bed.)
+    e.set_viscous_damping(b.relax_damping);
+    bed.at_rest = relax(std::max(0.02, 0.25 * b.settle_time_max), 2e-3, "at rest at the relax drag");
+  }
   bed.settle_time = e.time();
   bed.relax_damping = b.relax_damping;
+  bed.stiffening_damping = b.softening > 1.0 ? b.stiffening_damping : 0.0;
   if (!bed.at_rest) {
     std::ostringstream m;
     m << "the bed is not at rest after " << e.time() << " s (kinetic energy per grain still above "
@@ -304,6 +335,7 @@ std::string bed_key(const Scene& scene) {
     << ";bed:" << b.material << ',' << b.diameter_min << ',' << b.diameter_max << ',' << b.grains
     << ',' << b.height << ',' << b.file << ',' << b.settle_time_max << ',' << b.rest_energy << ','
     << b.softening << ',' << b.restitution << ',' << b.steps_per_contact << ',' << b.relax_damping
+    << ',' << b.stiffening_damping
     << ";seed:" << scene.seed;
   return k.str();
 }
@@ -345,6 +377,7 @@ void write_bed(const std::string& path, const Bed& bed, const Scene& scene) {
               : "deposited at full stiffness");
       h5::write_attribute(file, "deposition_restitution", bed.deposition_restitution);
       h5::write_attribute(file, "relax_damping", bed.relax_damping);
+      h5::write_attribute(file, "stiffening_damping", bed.stiffening_damping);
       h5::write_attribute(file, "deposition_note",
                           bed.deposition_restitution > 0.0
                               ? "every contact had this restitution coefficient during deposition "
@@ -390,6 +423,9 @@ Bed read_bed(const std::string& path) {
     bed.softening = h5::read_double_attribute(file, "softening");
     bed.deposition_restitution = h5::read_double_attribute(file, "deposition_restitution");
     bed.relax_damping = h5::read_double_attribute(file, "relax_damping");
+    bed.stiffening_damping = h5::has_attribute(file, "stiffening_damping")
+                                 ? h5::read_double_attribute(file, "stiffening_damping")
+                                 : 0.0;
     bed.origin = h5::read_string_attribute(file, "origin");
   } catch (const io::InputError&) {
     throw;

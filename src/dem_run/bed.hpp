@@ -33,6 +33,7 @@ struct Bed {
   double softening = 1.0;    // E was divided by this during deposition, then restored
   double deposition_restitution = 0.0;  // e of every contact during deposition (0: the scene's)
   double relax_damping = 0.0;           // 1/s, background drag after the fall (0: none)
+  double stiffening_damping = 0.0;      // 1/s, background drag while re-stiffening
   bool at_rest = true;
 };
 

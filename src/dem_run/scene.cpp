@@ -425,9 +425,13 @@ Scene parse_scene(const std::string& text, const std::string& source,
     if (!(b.relax_damping >= 0.0))
       fail(source, "bed.relax_damping", b.relax_damping,
            "expected a drag rate >= 0 (1/s) for the relaxation after the fall");
+    b.stiffening_damping = r.number("stiffening_damping", 10.0 * b.relax_damping);
+    if (!(b.stiffening_damping >= 0.0))
+      fail(source, "bed.stiffening_damping", b.stiffening_damping,
+           "expected a drag rate >= 0 (1/s) for the re-stiffening stages");
     r.finish(
         "material, file, diameter_min, diameter_max, grains, height, settle_time_max, rest_energy, "
-        "softening, restitution, steps_per_contact, relax_damping");
+        "softening, restitution, steps_per_contact, relax_damping, stiffening_damping");
 
     const toml::table* pt = top.subtable("projectile");
     if (!pt) throw InputError(source, "projectile", "", "missing; expected a [projectile] table");
