@@ -14,6 +14,7 @@
 #include "src/io/hdf5_handle.hpp"
 #include "src/io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
+#include "tests/tools/temp_dir_test.hpp"
 #include "tests/tools/test_scenes.hpp"
 
 namespace gi::testing {
@@ -21,16 +22,9 @@ namespace {
 
 const std::filesystem::path tool = GI_DEM_RUN;
 
-class DemRun : public ::testing::Test {
+class DemRun : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gi-dem-run-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
+  DemRun() : TempDirTest("dem-run") {}
 };
 
 struct Outcome {

@@ -16,6 +16,7 @@
 #include "src/io/hdf5_handle.hpp"
 #include "src/io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
+#include "tests/tools/temp_dir_test.hpp"
 
 namespace gi::testing {
 namespace {
@@ -30,15 +31,9 @@ struct Impact {
   std::string ended;
 };
 
-class DemStress : public ::testing::Test {
+class DemStress : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gi-dem-stress-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  DemStress() : TempDirTest("dem-stress") {}
 
   // Prepares the small scene's bed (with extra settings) and returns its surface height.
   double prepare(const std::string& name, const std::string& settings = "") {
@@ -82,7 +77,6 @@ class DemStress : public ::testing::Test {
     return i;
   }
 
-  std::filesystem::path dir_;
   int runs_ = 0;
 };
 

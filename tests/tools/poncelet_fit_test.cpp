@@ -13,6 +13,7 @@
 #include "models/depth_space_solver.hpp"
 #include "src/io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
+#include "tests/tools/temp_dir_test.hpp"
 
 namespace gi::testing {
 namespace {
@@ -21,16 +22,9 @@ const std::filesystem::path fit_tool = GI_PONCELET_FIT;
 const std::filesystem::path predict_tool = GI_PREDICT_DEPTH;
 const std::filesystem::path data = GI_DATA_DIR;
 
-class PonceletFit : public ::testing::Test {
+class PonceletFit : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gi-fit-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
+  PonceletFit() : TempDirTest("fit") {}
 };
 
 const std::vector<double> truth = {1.6, 0.55, 0.012, 60.0};  // two-regime h, linear f
