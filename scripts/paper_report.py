@@ -262,8 +262,9 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         lines.append(f"| {label} | {v0:g} | {h_:.4f} | {d * 1e3:.2f} | {u * 1e3:.2f} | {d / u:.2f} |")
     lines.append("")
     for label, s in summary.get("scaling", {}).items():
-        lines.append(f"{label}: log–log slope of d(H) {s['slope']:.3f} over all H, "
-                     f"{s['slope_small_H']:.3f} over the lower half (Uehara: 1/3).")
+        lines.append(f"{label}: log–log slope of d(H) {num(s['slope'], '.3f')} over all H, "
+                     f"{num(s['slope_small_H'], '.3f')} over the lower half (Uehara: 1/3; "
+                     "– where fewer than two impacts).")
     lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
                  "for the smaller projectile.\n")
 
