@@ -108,6 +108,13 @@ def grain_material(scene_text):
         return 1520.0, 0.45
 
 
+VERDICTS = []  # (the paper's statement, ours, agrees?)
+
+
+def verdict(statement, ours, agrees):
+    VERDICTS.append((statement, ours, "agrees" if agrees else "differs"))
+
+
 def uehara(mu, rho_p, rho_g, D, H):
     return 0.14 / mu * math.sqrt(rho_p / rho_g) * D ** (2 / 3) * np.asarray(H) ** (1 / 3)
 
@@ -158,6 +165,10 @@ def fig1_bed(bed_path, out, summary, lines):
     ax.set_ylabel("$f(n_c)$")
     ax.legend(fontsize=8)
     figure = save(fig, out, "fig1-coordination.png")
+    verdict("bed height 8.5 cm", f"{height * 100:.2f} cm", abs(rel(height, PAPER["height"])) <= 0.05)
+    verdict("packing fraction 56.44 %", f"{packing:.2%}", abs(packing - PAPER["packing_fraction"]) <= 0.01)
+    verdict("f(n_c) Gaussian with mean ≈ 4.6", f"mean {mean:.2f}, sd {sd:.2f}",
+            abs(rel(mean, PAPER["coordination_mean"])) <= 0.05)
     summary["bed"] = {"grains": grains, "height": height, "packing_fraction": packing,
                       "packing_fraction_error": packing_err, "coordination_mean": mean,
                       "coordination_sd": sd, "settle_time": settle}
@@ -202,6 +213,8 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     if len(fast) >= 2:
         spread = float(np.std(fast) / np.mean(fast))
         summary["t_stop_spread_v0_ge_2"] = spread
+        verdict("t_stop nearly independent of v0 for v0 ≥ 2 m/s (D = 10 d_g)",
+                f"relative spread {spread:.1%} over {len(fast)} speeds", spread <= 0.1)
         lines.append(
             f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
@@ -250,6 +263,9 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         slope_low = float(np.polyfit(np.log(H[low]), np.log(d[low]), 1)[0]) if low.sum() > 1 else math.nan
         for i, h_ in zip(group, H):
             rows.append((label, i["v0"], h_, i["depth"], float(uehara(mu, rho_p, rho_g, D, h_))))
+        if math.isfinite(slope_low):
+            verdict(f"1/3 law at small H ({label})", f"slope {slope_low:.3f} over the lower half of H",
+                    abs(slope_low - 1 / 3) <= 0.05)
         summary.setdefault("scaling", {})[label] = {"slope": slope, "slope_small_H": slope_low,
                                                     "rho_p": rho_p, "D": D}
     ax.set(xlabel="H (m)", ylabel="d (mm)")
@@ -314,6 +330,9 @@ def fig4_force(d10, fit10, out, summary, lines):
                                      "late_minus_kz": c_late_k, "z_s": z_s, "k": k,
                                      "fit_h1": h1, "fit_h2": h2}
     ratio = c_early_k / c_late_k if c_late_k else math.nan
+    verdict("two v² coefficients ≈ 9.1 and ≈ 3.3 kg/m (ratio 2.76)",
+            f"{c_early_k:.2f} and {c_late_k:.2f} (ratio {ratio:.2f}); two-regime fit h1/h2 = "
+            f"{h1 / h2 if h2 else math.nan:.2f}", math.isfinite(ratio) and abs(ratio / 2.76 - 1) <= 0.25)
     lines += [
         f"![force-speed]({figure})\n",
         "The regimes are split at the two-regime fit's switch depth z_s = "
@@ -448,6 +467,15 @@ def main():
     for label, group in (("D10", d10), ("D5", d5)):
         model_table(os.path.join(out, "fit", f"{label}-model.json"), label, lines)
         predictions(out, group, label, summary, lines)
+    if VERDICTS:
+        table = ["## Where this run agrees with the paper and where it does not\n",
+                 "| the paper | this run | verdict |", "| --- | --- | --- |"]
+        table += [f"| {a} | {b} | {c} |" for a, b, c in VERDICTS]
+        table.append("\n(Agreement: within 5 % for the bed's height and coordination, 1 point of packing "
+                     "fraction, 10 % spread of t_stop, 0.05 of the 1/3 exponent, 25 % of the ratio of the "
+                     "v² coefficients.)\n")
+        lines[2:2] = table
+    summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
     timings = os.path.join(out, "timings.csv")
     if os.path.exists(timings):
         with open(timings) as fh:

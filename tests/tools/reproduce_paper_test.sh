@@ -11,7 +11,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" --reference "$out/ref" \
   >"$out/log" 2>&1 || { tail -20 "$out/log"; fail "reproduce-paper exited non-zero"; }
 report=$out/r/report.md
-for section in "Fig. 1" "Fig. 2" "Fig. 3" "Fig. 4" "Fig. 5" "Model comparison" "How long each part took"; do
+for section in "Where this run agrees" "Fig. 1" "Fig. 2" "Fig. 3" "Fig. 4" "Fig. 5" "Model comparison" "How long each part took"; do
   grep -q "## $section" "$report" || fail "report lacks '$section'"
 done
 for fig in fig1-coordination fig2-dynamics fig2c-force fig3-scaling fig4-force-speed \
