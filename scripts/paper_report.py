@@ -6,8 +6,8 @@ statements (Tiwari, Krishna Mohan & Sen, PRE 90, 062202, 2014), a summary of the
     paper_report.py OUT [--scale paper|small] [--reference DIR]
 
 With --reference, the results that matter are also copied, small, to DIR (for data/reference/):
-summary.json, report.md, the figures, and each impact's trace downsampled to 400 rows (CSV
-t,z,v,F,F_avg with '# key=value' metadata lines that poncelet_fit reads).
+summary.json, report.md, the figures, and each impact's trace as means over 400 blocks of samples
+(CSV t,z,v,F,F_avg,duration with '# key=value' metadata lines; poncelet_fit reads them).
 
 OUT holds bed/bed.h5, D10/impact-v*.h5, D5/impact-v*.h5, fit/*.json, fit/*-predicted.csv and
 timings.csv as reproduce-paper writes them; missing parts are reported as missing.
@@ -497,7 +497,7 @@ def main():
 
 
 def write_reference(ref, out, d10, d5):
-    """summary.json, report.md, figures and 400-row traces: a few hundred kB in all."""
+    """summary.json, report.md, figures and 400-block traces: a few hundred kB in all."""
     import shutil
 
     os.makedirs(os.path.join(ref, "figures"), exist_ok=True)
@@ -509,17 +509,23 @@ def write_reference(ref, out, d10, d5):
         shutil.copy(path, os.path.join(ref, "figures"))
     for label, group in (("D10", d10), ("D5", d5)):
         for i in group:
-            rows = np.unique(np.linspace(0, len(i["t"]) - 1, 400).round().astype(int))
-            name = f"{label}-v{i['v0']:g}.csv".replace(".", "p", 1) if "." in f"{i['v0']:g}" \
-                else f"{label}-v{i['v0']:g}.csv"
-            with open(os.path.join(ref, "traces", name), "w") as fh:
+            # Means over 400 consecutive blocks of samples, each row with its duration, so that
+            # the impulse Σ F duration is the trace's own ∫ F dt (the tests check it against
+            # m (v0 - v) + m g t, Newton's law for the projectile).
+            n = len(i["t"])
+            edges = np.unique(np.linspace(0, n, min(400, n) + 1).round().astype(int))
+            dt = float(i["t"][1] - i["t"][0]) if n > 1 else 0.0
+            v0 = f"{i['v0']:g}".replace(".", "p")
+            with open(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), "w") as fh:
                 fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
                          f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
-                         f"# t_stop={i['t_stop']!r}\n# source={os.path.basename(i['path'])}\n")
-                fh.write("t,z,v,F,F_avg\n")
-                for k in rows:
-                    fh.write(f"{i['t'][k]!r},{i['z'][k]!r},{i['v'][k]!r},{i['F'][k]!r},"
-                             f"{i['F_avg'][k]!r}\n")
+                         f"# t_stop={i['t_stop']!r}\n# sample_interval={dt!r}\n"
+                         f"# source={os.path.basename(i['path'])}, block means of {n} samples\n")
+                fh.write("t,z,v,F,F_avg,duration\n")
+                for a, b in zip(edges[:-1], edges[1:]):
+                    cells = [float(np.mean(i[key][a:b])) for key in ("t", "z", "v", "F", "F_avg")]
+                    cells.append((b - a) * dt)
+                    fh.write(",".join(repr(c) for c in cells) + "\n")
     print(f"paper_report: reference copy in {ref}")
 
 

@@ -81,3 +81,8 @@ gtest_discover_tests(lammps_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TI
 # The paper-reproduction pipeline end to end on the small scene (about 3 minutes on one core).
 add_test(NAME ReproducePaperSmallScale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/reproduce_paper_test.sh)
 set_tests_properties(ReproducePaperSmallScale PROPERTIES LABELS tools TIMEOUT 900)
+
+add_executable(reference_data_test tools/reference_data_test.cpp)
+target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+target_compile_definitions(reference_data_test PRIVATE GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(reference_data_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
