@@ -110,6 +110,19 @@ std::string short_number(double x, int digits = 3) {
   return buf;
 }
 
+// Lag-1 autocorrelation Σ r_i r_{i+1} / Σ r_i² of residuals, over those the mask keeps (an
+// empty mask keeps all): near 0 for noise around the model, near 1 for a systematic misfit.
+double lag1_autocorrelation(std::span<const double> r, std::span<const double> mask = {}) {
+  auto kept = [&](std::size_t i) { return mask.empty() || mask[i] != 0.0; };
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!kept(i)) continue;
+    den += r[i] * r[i];
+    if (i + 1 < r.size() && kept(i + 1)) num += r[i] * r[i + 1];
+  }
+  return den > 0.0 ? num / den : 0.0;
+}
+
 double median(std::vector<double> x) {
   if (x.empty()) return 0.0;
   const auto mid = x.begin() + std::ptrdiff_t(x.size() / 2);
@@ -147,27 +160,13 @@ struct ForcePoints {
   double spacing = 0.0;  // typical z spacing of the averaged points, m
 };
 
-// d(values)/dt by central differences (one-sided at the ends).
-std::vector<double> time_derivative(const Trace& t, const std::vector<double>& values) {
-  std::vector<double> out(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
-    out[i] = (values[b] - values[a]) / (t.t[b] - t.t[a]);
-  }
-  return out;
-}
-
-std::vector<double> speed_of(const Trace& t) {
-  return speed_or_derivative(t);
-}
-
 ForcePoints force_points(const std::vector<Trace>& traces, std::size_t per_trace) {
   ForcePoints out;
   double spacing = std::numeric_limits<double>::infinity();
   for (const auto& t : traces) {
     if (!t.has_force())
       throw std::invalid_argument(t.source + ": the force route needs the column F");
-    const auto v = speed_of(t);
+    const auto v = speed_or_derivative(t);
     Trace moving;
     // Up to the first rest only: the law holds while the projectile moves, and the bed carries
     // just the weight after it (noisy speeds at rest would otherwise leak through).
@@ -368,12 +367,9 @@ void estimate_uncertainties(
   // independent samples than their count: with lag-1 autocorrelation ρ the variance grows by
   // (1 + ρ) / (1 - ρ) (the AR(1) effective sample size).
   {
-    double num = 0.0, den = 0.0;
-    for (Eigen::Index i = 0; i < base.size(); ++i) {
-      den += base[i] * base[i];
-      if (i + 1 < base.size()) num += base[i] * base[i + 1];
-    }
-    const double rho = den > 0.0 ? std::clamp(num / den, 0.0, 0.999) : 0.0;
+    const double rho = std::clamp(
+        lag1_autocorrelation(std::span<const double>(base.data(), std::size_t(base.size()))), 0.0,
+        0.999);
     const double inflation = (1.0 + rho) / (1.0 - rho);
     fit.sigma_inflation = std::sqrt(inflation);
     if (fit.sigma_inflation > 3.0)
@@ -421,7 +417,7 @@ void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, C
     TraceMisfit m;
     m.trace_depth = t.max_depth();
     if (rest_index(t) == t.size()) {
-      const double v_end = speed_of(t).back();
+      const double v_end = speed_or_derivative(t).back();
       if (v_end > 0.05 * t.v0)
         fit.warnings.push_back(
             t.source + ": the trace ends before the projectile stops (v = " +
@@ -537,7 +533,7 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     std::vector<Trace> with_force = traces;
     if (!have_force)
       for (auto& t : with_force) {
-        t.v = speed_of(t);
+        t.v = speed_or_derivative(t);
         const auto acceleration = time_derivative(t, t.v);
         t.F.resize(t.size());
         for (std::size_t i = 0; i < t.size(); ++i) t.F[i] = t.mass * (t.gravity - acceleration[i]);
@@ -578,13 +574,7 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
         // Lag-1 autocorrelation of the residuals that are not flagged: near 0 when the rest is
         // noise around the model, near 1 when the model itself misses structure (a DEM trace's
         // impact transient); then the flagged samples are that structure, not bad data.
-        double num = 0.0, den = 0.0;
-        for (std::size_t i = 0; i < r.size(); ++i) {
-          if (mask[i] == 0.0) continue;
-          den += r[i] * r[i];
-          if (i + 1 < r.size() && mask[i + 1] != 0.0) num += r[i] * r[i + 1];
-        }
-        const double rho = den > 0.0 ? num / den : 0.0;
+        const double rho = lag1_autocorrelation(r, mask);
         const bool drop = share <= 0.05 && rho < 0.8;
         fit.warnings.push_back(
             std::to_string(flagged) + " samples (" + short_number(100.0 * share, 2) +

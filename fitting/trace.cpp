@@ -77,14 +77,17 @@ Trace subsample(const Trace& trace, std::size_t count) {
   });
 }
 
-std::vector<double> speed_or_derivative(const Trace& t) {
-  if (t.has_speed()) return t.v;
+std::vector<double> time_derivative(const Trace& t, const std::vector<double>& values) {
   std::vector<double> out(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, t.size() - 1);
-    out[i] = b > a ? (t.z[b] - t.z[a]) / (t.t[b] - t.t[a]) : 0.0;
+    out[i] = b > a ? (values[b] - values[a]) / (t.t[b] - t.t[a]) : 0.0;
   }
   return out;
+}
+
+std::vector<double> speed_or_derivative(const Trace& t) {
+  return t.has_speed() ? t.v : time_derivative(t, t.z);
 }
 
 std::size_t rest_index(const Trace& trace, double rest_fraction) {

@@ -41,6 +41,8 @@ Trace subsample(const Trace& trace, std::size_t count);
 // Index of the first sample at which the projectile has come to rest (speed, from the v column
 // or else from dz/dt, at or below rest_fraction × v0), or size() when it never does.
 std::size_t rest_index(const Trace& trace, double rest_fraction = 1e-3);
+// d(values)/dt at each sample by central differences (one-sided at the ends).
+std::vector<double> time_derivative(const Trace& trace, const std::vector<double>& values);
 // The speed at each sample: the v column, or dz/dt by central differences without one.
 std::vector<double> speed_or_derivative(const Trace& trace);
 // At most `count` samples for a coarse search: nine tenths spread evenly over the motion (up
