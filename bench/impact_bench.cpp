@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   for (double dt : {6e-9, 0.5 * auto_dt, auto_dt}) {
     first.run.dt = dt;
     const auto t0 = std::chrono::steady_clock::now();
-    const ImpactResult r = run_impact(first, bed.grains, 5.0, threads, {});
+    const ImpactResult r = run_impact(first, bed.grains, bed.springs, 5.0, threads, {});
     const double wall = seconds_since(t0);
     if (dt == 6e-9) ref = r;
     const double z = r.z.back(), v = r.v.back(), p = peak(r.F_avg);
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     s.sleep.enabled = c.sleep;
     s.run.t_max = 0.1;
     const auto t0 = std::chrono::steady_clock::now();
-    const ImpactResult r = run_impact(s, bed.grains, 5.0, threads, {});
+    const ImpactResult r = run_impact(s, bed.grains, bed.springs, 5.0, threads, {});
     const double wall = seconds_since(t0);
     if (&c == &cases[0]) best = r;
     fmt::print("| {} | {:.3g} | {} | {:.0f} | {:.4f} | {:.1e} | {:.3f} | {:.1e} | {}/{} |\n",

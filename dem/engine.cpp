@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +40,9 @@ constexpr double kRayleighFraction = 0.2;  // of the Rayleigh time: the conventi
                                            // incidence entry: the particle is the pair's j
 
 // What a contact remembers across a neighbour rebuild.
+// Pairs per chunk of the two-pass force loop (its index buffer lives on the stack).
+constexpr std::size_t kPairChunk = 256;
+
 struct History {
   std::uint32_t partner = 0;  // new slot of the partner (pairs) or wall index
   Vec3 shear;
@@ -76,7 +80,7 @@ struct Engine::State {
   std::vector<double> poverlap, pnormal;
   std::vector<Vec3> pforce, pcross;  // written for pairs touching a boundary particle, and for
                                      // every pair when sleeping is on (a sleeper's wake test)
-  bool records_stale = true;  // after a rebuild: compute frozen (both asleep) pairs once too
+  bool records_stale = true;         // after a rebuild: compute frozen (both asleep) pairs once too
   std::vector<std::uint32_t> inc_start, inc;  // per particle: its pairs, kSideJ marks side j
 
   // Force blocks, one per thread: the pair list cut into contiguous ranges at owner boundaries.
@@ -102,6 +106,10 @@ struct Engine::State {
   std::optional<NeighborBuilder> builder;
   bool force_rebuild = false;
   std::vector<std::uint8_t> sleep_active;  // scratch of sleep_update (awake and not quiet)
+  // Sleepers that touched an awake grain in the last pair pass (or lost a contact with one):
+  // only they can have a changed balance, so only they are tested for waking. A sleeper whose
+  // partners all sleep has frozen contacts, the forces of its last (negative) test.
+  std::vector<std::uint8_t> touched;
 
   // Guards.
   double e_min = std::numeric_limits<double>::infinity();
@@ -129,6 +137,16 @@ struct Engine::State {
     return contact_constants(materials.pair(mat[a], walls[wall].material), r[a], m[a]);
   }
 
+  // A sleeper in a pair with an awake grain is marked for the wake test; so are both sleepers of
+  // a frozen pair recomputed after a rebuild (its force, last computed while one of them still
+  // moved, loses its damping part). Several threads may mark one particle: atomic stores.
+  void mark_touched(std::uint32_t a, std::uint32_t b) {
+    auto mark = [&](std::uint32_t p) {
+      std::atomic_ref<std::uint8_t>(touched[p]).store(1, std::memory_order_relaxed);
+    };
+    if (!awake[a]) mark(a);
+    if (!awake[b]) mark(b);
+  }
   void rebuild();
   void permute(const std::vector<std::uint32_t>& order);
   void pair_forces();
@@ -173,6 +191,7 @@ Engine::Engine(MaterialTable materials, std::vector<Wall> walls,
   const std::size_t n = particles.size();
   s.x.resize(n), s.v.resize(n), s.w.resize(n), s.f.resize(n), s.tq.resize(n);
   s.r.resize(n), s.m.resize(n), s.inv_m.resize(n), s.inv_i.resize(n), s.mat.resize(n);
+  s.touched.assign(n, 1);
   s.awake.assign(n, 1), s.can_sleep.resize(n), s.quiet.assign(n, 0), s.id.resize(n),
       s.slot.resize(n);
   s.reach.resize(n);
@@ -309,7 +328,7 @@ void Engine::State::permute(const std::vector<std::uint32_t>& order) {
   };
   apply(x), apply(v), apply(w), apply(f), apply(tq);
   apply(r), apply(m), apply(inv_m), apply(inv_i), apply(mat);
-  apply(awake), apply(can_sleep), apply(quiet), apply(id), apply(reach);
+  apply(awake), apply(can_sleep), apply(quiet), apply(id), apply(reach), apply(touched);
   for (std::size_t k = 0; k < order.size(); ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
 }
 
@@ -520,12 +539,13 @@ void Engine::State::fail_overlap(std::size_t k, bool wall) const {
   const bool overshoot = per_step > 0.02 * ratio || binary >= settings.guard.max_overlap;
   const std::string cause =
       overshoot ? format("the time step %.3g s is too large, try dt <= %.3g s", dt, suggested)
-                : format("it closes by only %.2g%% of the radius per step, so the time step "
-                         "(%.3g s) is not the cause: the contact is loaded beyond the small "
-                         "overlaps Hertz's law assumes (a grain pinched between the projectile "
-                         "and a wall?); lower the impact speed, or raise run.max_overlap if the "
-                         "strain is acceptable",
-                         100.0 * per_step, dt);
+                : format(
+                      "it closes by only %.2g%% of the radius per step, so the time step "
+                      "(%.3g s) is not the cause: the contact is loaded beyond the small "
+                      "overlaps Hertz's law assumes (a grain pinched between the projectile "
+                      "and a wall?); lower the impact speed, or raise run.max_overlap if the "
+                      "strain is acceptable",
+                      100.0 * per_step, dt);
   throw NumericalFailure(format("numerical failure at t = %.6g s (step %ld): particle %u overlaps "
                                 "%s by %.3g%% of its radius (guard: %.3g%%) at a normal speed of "
                                 "%.3g m/s; %s",
@@ -555,28 +575,47 @@ void Engine::State::pair_forces() {
       // waking), untouched here, so it cannot depend on where the blocks are cut.
       for (std::uint32_t p : block_owned[blk])
         if (awake[p]) f[p] = {}, tq[p] = {};
-      for (std::size_t k = block_begin[blk]; k < block_begin[blk + 1]; ++k) {
-        const std::uint32_t a = pi[k], b = pj[k];
-        if (!(awake[a] | awake[b]) && !stale) continue;  // both asleep: frozen contact
-        const Vec3 d = x[a] - x[b];
-        const double sum = r[a] + r[b];
-        const double dist2 = norm2(d);
-        if (dist2 >= sum * sum) {
-          if (poverlap[k] != 0.0) poverlap[k] = 0.0, pnormal[k] = 0.0, pshear[k] = {};
-          continue;
+      // Two passes over chunks of the block's pairs: the first finds the touching ones without
+      // a branch on the outcome (whether a neighbour pair touches is a coin toss the branch
+      // predictor loses, and each miss stalls the long dependent chain of a contact), the
+      // second computes their forces in list order, so the sums and their bits are unchanged.
+      std::uint32_t touching[kPairChunk];
+      for (std::size_t k0 = block_begin[blk]; k0 < block_begin[blk + 1]; k0 += kPairChunk) {
+        const std::size_t k1 = std::min(k0 + kPairChunk, block_begin[blk + 1]);
+        std::size_t nt = 0;
+        for (std::size_t k = k0; k < k1; ++k) {
+          const std::uint32_t a = pi[k], b = pj[k];
+          // Bitwise, not short-circuit, so that the only branch is the rarely taken reset.
+          const bool live = stale | (awake[a] | awake[b]);  // both asleep: frozen contact
+          const double sum = r[a] + r[b];
+          const bool close = norm2(x[a] - x[b]) < sum * sum;
+          const bool touch = live & close;
+          touching[nt] = static_cast<std::uint32_t>(k);
+          nt += touch;
+          if (live & !close & (poverlap[k] != 0.0)) {  // just separated: forget the contact
+            poverlap[k] = 0.0, pnormal[k] = 0.0, pshear[k] = {};
+            if (record_all) mark_touched(a, b);
+          }
         }
-        const double dist = std::sqrt(dist2);
-        const Vec3 nrm = d * (1.0 / dist);
-        const double xi = sum - dist;
-        const double half = 0.5 * xi;
-        const Vec3 vrel = v[a] - v[b] - cross(w[a] * (r[a] - half) + w[b] * (r[b] - half), nrm);
-        const ContactForce c = hertz_mindlin(pc[k], nrm, xi, vrel, h, fr, pshear[k], lammps_cap);
-        poverlap[k] = xi, pnormal[k] = c.normal;
-        const bool own_a = owner[a] == blk && awake[a], own_b = owner[b] == blk && awake[b];
-        if (own_a) f[a] += c.force, tq[a] -= c.n_cross_ft * (r[a] - half);
-        if (own_b) f[b] -= c.force, tq[b] -= c.n_cross_ft * (r[b] - half);
-        if (!(own_a && own_b) || record_all) pforce[k] = c.force, pcross[k] = c.n_cross_ft;
-        if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
+        for (std::size_t t = 0; t < nt; ++t) {
+          const std::size_t k = touching[t];
+          const std::uint32_t a = pi[k], b = pj[k];
+          const Vec3 d = x[a] - x[b];
+          const double sum = r[a] + r[b];
+          const double dist = std::sqrt(norm2(d));
+          const Vec3 nrm = d * (1.0 / dist);
+          const double xi = sum - dist;
+          const double half = 0.5 * xi;
+          const Vec3 vrel = v[a] - v[b] - cross(w[a] * (r[a] - half) + w[b] * (r[b] - half), nrm);
+          const ContactForce c = hertz_mindlin(pc[k], nrm, xi, vrel, h, fr, pshear[k], lammps_cap);
+          poverlap[k] = xi, pnormal[k] = c.normal;
+          const bool own_a = owner[a] == blk && awake[a], own_b = owner[b] == blk && awake[b];
+          if (own_a) f[a] += c.force, tq[a] -= c.n_cross_ft * (r[a] - half);
+          if (own_b) f[b] -= c.force, tq[b] -= c.n_cross_ft * (r[b] - half);
+          if (!(own_a && own_b) || record_all) pforce[k] = c.force, pcross[k] = c.n_cross_ft;
+          if (record_all) mark_touched(a, b);
+          if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
+        }
       }
       block_seconds[blk] += seconds_since(tb);
     }
@@ -708,6 +747,8 @@ void Engine::State::sleep_update() {
   for (std::size_t p = 0; p < np; ++p) {
     const bool sleeping = !awake[p];
     if (!sleeping && quiet[p] < ss.quiet_steps) continue;
+    if (sleeping && !touched[p]) continue;  // frozen contacts: the same answer as last time
+    touched[p] = 0;
     bool touches_active = false;
     const bool weigh = sleeping && ss.wake_on_force;  // only a sleeper's balance is tested
     Vec3 net = settings.gravity * m[p];
@@ -789,7 +830,9 @@ void Engine::State::step(bool fuse_next) {
   if (checks_energy) check_energy();
 }
 
-void Engine::step() { s_->step(false); }
+void Engine::step() {
+  s_->step(false);
+}
 
 void Engine::run(long steps) {
   for (long k = 0; k < steps; ++k) s_->step(k + 1 < steps);
@@ -870,7 +913,8 @@ void Engine::save(std::ostream& out) const {
   for (const auto& b : s.block_owned) w.vec(b);
   w.vec(s.wc_start), w.vec(s.wc_wall), w.vec(s.wc_c), w.vec(s.wc_shear), w.vec(s.wc_force),
       w.vec(s.wc_overlap);
-  w.pod(s.force_rebuild), w.pod(s.records_stale), w.pod(s.e_min), w.pod(s.e_scale), w.pod(s.weight_scale);
+  w.pod(s.force_rebuild), w.pod(s.records_stale), w.pod(s.e_min), w.pod(s.e_scale),
+      w.pod(s.weight_scale);
   w.pod(kCheckpointMagic);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -906,6 +950,7 @@ Engine Engine::load(std::istream& in) {
   r.vec(s.x), r.vec(s.v), r.vec(s.w), r.vec(s.f), r.vec(s.tq);
   r.vec(s.r), r.vec(s.m), r.vec(s.inv_m), r.vec(s.inv_i), r.vec(s.mat);
   r.vec(s.awake), r.vec(s.can_sleep), r.vec(s.quiet), r.vec(s.id), r.vec(s.slot), r.vec(s.reach);
+  s.touched.assign(s.awake.size(), 1);  // test every sleeper once: no state needs saving
   r.vec(s.pi), r.vec(s.pj), r.vec(s.pc), r.vec(s.pshear), r.vec(s.poverlap), r.vec(s.pnormal);
   r.vec(s.pforce), r.vec(s.pcross), r.vec(s.inc_start), r.vec(s.inc);
   s.blocks = r.pod<int>();
@@ -915,8 +960,8 @@ Engine Engine::load(std::istream& in) {
   for (auto& b : s.block_owned) r.vec(b);
   r.vec(s.wc_start), r.vec(s.wc_wall), r.vec(s.wc_c), r.vec(s.wc_shear), r.vec(s.wc_force),
       r.vec(s.wc_overlap);
-  s.force_rebuild = r.pod<bool>(), s.records_stale = r.pod<bool>(), s.e_min = r.pod<double>(), s.e_scale = r.pod<double>(),
-  s.weight_scale = r.pod<double>();
+  s.force_rebuild = r.pod<bool>(), s.records_stale = r.pod<bool>(), s.e_min = r.pod<double>(),
+  s.e_scale = r.pod<double>(), s.weight_scale = r.pod<double>();
   if (r.pod<std::uint64_t>() != kCheckpointMagic)
     throw std::runtime_error("checkpoint: corrupt (end marker)");
   const std::size_t n = s.x.size();
@@ -937,7 +982,9 @@ double Engine::time() const {
 double Engine::dt() const {
   return s_->dt;
 }
-double Engine::skin() const { return s_->settings.skin; }
+double Engine::skin() const {
+  return s_->settings.skin;
+}
 long Engine::steps() const {
   return s_->steps;
 }
@@ -1060,6 +1107,63 @@ Vec3 Engine::momentum() const {
   Vec3 sum;
   for (std::size_t p = 0; p < s_->n(); ++p) sum += s_->v[p] * s_->m[p];
   return sum;
+}
+
+std::vector<SpringRecord> Engine::springs() const {
+  const State& s = *s_;
+  std::vector<SpringRecord> out;
+  for (std::size_t k = 0; k < s.pi.size(); ++k)
+    if (s.poverlap[k] > 0.0)
+      out.push_back({s.id[s.pi[k]], static_cast<std::int64_t>(s.id[s.pj[k]]), s.pshear[k]});
+  for (std::size_t p = 0; p + 1 < s.wc_start.size(); ++p)
+    for (std::uint32_t k = s.wc_start[p]; k < s.wc_start[p + 1]; ++k)
+      if (s.wc_overlap[k] > 0.0)
+        out.push_back({s.id[p], -1 - static_cast<std::int64_t>(s.wc_wall[k]), s.wc_shear[k]});
+  // In id order, so that the record list does not depend on the slots of the spatial sort.
+  std::sort(out.begin(), out.end(), [](const SpringRecord& x, const SpringRecord& y) {
+    return x.a != y.a ? x.a < y.a : x.partner < y.partner;
+  });
+  return out;
+}
+
+void Engine::set_springs(const std::vector<SpringRecord>& records) {
+  State& s = *s_;
+  const std::size_t np = s.n();
+  if (s.force_rebuild) s.rebuild(), s.force_rebuild = false;
+  for (const SpringRecord& rec : records) {
+    if (rec.a >= np || rec.partner >= static_cast<std::int64_t>(np) ||
+        rec.partner < -static_cast<std::int64_t>(s.walls.size()) || !is_finite(rec.shear))
+      throw std::invalid_argument(
+          format("Engine::set_springs: the record of particle %u and "
+                 "partner %lld names no particle or wall, or is not finite",
+                 rec.a, static_cast<long long>(rec.partner)));
+    const std::uint32_t p = s.slot[rec.a];
+    bool found = false;
+    if (rec.partner < 0) {
+      const auto wall = static_cast<std::uint32_t>(-1 - rec.partner);
+      for (std::uint32_t k = s.wc_start[p]; k < s.wc_start[p + 1] && !found; ++k)
+        if (s.wc_wall[k] == wall) s.wc_shear[k] = rec.shear, found = true;
+    } else {
+      const std::uint32_t q = s.slot[static_cast<std::uint32_t>(rec.partner)];
+      for (std::uint32_t i = s.inc_start[p]; i < s.inc_start[p + 1] && !found; ++i) {
+        const std::uint32_t k = s.inc[i] & ~kSideJ;
+        const bool side_j = (s.inc[i] & kSideJ) != 0;
+        if ((side_j ? s.pi[k] : s.pj[k]) != q) continue;
+        s.pshear[k] = side_j ? -rec.shear : rec.shear;  // pshear is seen from side i
+        found = true;
+      }
+    }
+    if (!found)
+      throw std::invalid_argument(
+          format("Engine::set_springs: particle %u and %s %lld are not within the neighbour "
+                 "list's reach (the springs belong to other positions)",
+                 rec.a, rec.partner < 0 ? "wall" : "particle",
+                 static_cast<long long>(rec.partner < 0 ? -1 - rec.partner : rec.partner)));
+  }
+  s.records_stale = true;
+  s.pair_forces();
+  s.finish_particles(false);
+  s.restart_energy_guard();
 }
 
 void Engine::for_each_contact(const std::function<void(const ContactView&)>& visit) const {

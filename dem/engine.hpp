@@ -122,6 +122,14 @@ struct ContactView {
   double overlap = 0.0;
 };
 
+// A contact's tangential (Mindlin) spring, by particle ids, as seen from particle a: what a
+// static packing needs besides its positions to restart in equilibrium (friction holds it).
+struct SpringRecord {
+  std::uint32_t a = 0;
+  std::int64_t partner = 0;  // particle id, or −1 − wall index for a wall contact
+  Vec3 shear;                // m, in the tangent plane
+};
+
 class Engine {
  public:
   Engine(MaterialTable materials, std::vector<Wall> walls,
@@ -181,6 +189,11 @@ class Engine {
   Vec3 momentum() const;
   Vec3 angular_momentum() const;  // about the origin, orbital + spin
   void for_each_contact(const std::function<void(const ContactView&)>& visit) const;
+  // Every touching contact's spring, and their restoration (a saved static bed): each record
+  // must name a pair within the neighbour list's reach (else std::invalid_argument); the forces
+  // are then recomputed, so the first step starts from the balanced packing.
+  std::vector<SpringRecord> springs() const;
+  void set_springs(const std::vector<SpringRecord>& records);
 
   // Checkpoints: the whole state (particles, neighbour list, contact history, counters), so that
   // a loaded engine continues bit for bit as the saved one would have. Threads may differ.

@@ -65,8 +65,8 @@ double kinetic_per_grain(const dem::Engine& e, const Scene& scene) {
   std::vector<double> k(specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const auto& g = specs[i];
-    const double m =
-        scene.materials[g.material].density * std::numbers::pi / 6.0 * 8.0 * g.radius * g.radius * g.radius;
+    const double m = scene.materials[g.material].density * std::numbers::pi / 6.0 * 8.0 * g.radius *
+                     g.radius * g.radius;
     const double inertia = 0.4 * m * g.radius * g.radius;
     k[i] = 0.5 * m * dem::norm2(g.velocity) + 0.5 * inertia * dem::norm2(g.spin);
   }
@@ -286,7 +286,8 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
     // the deposition's own drag. (Not without any drag: with no rolling resistance a few surface
     // grains then roll on for tens of ms, measured on the small bed.)
     e.set_viscous_damping(b.relax_damping);
-    bed.at_rest = relax(std::max(0.02, 0.25 * b.settle_time_max), 2e-3, "at rest at the relax drag");
+    bed.at_rest =
+        relax(std::max(0.02, 0.25 * b.settle_time_max), 2e-3, "at rest at the relax drag");
   }
   bed.settle_time = e.time();
   bed.relax_damping = b.relax_damping;
@@ -301,6 +302,8 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   grains = e.particle_specs();
   for (auto& g : grains) g.velocity = {}, g.spin = {};
   bed.grains = std::move(grains);
+  bed.springs = e.springs();
+  bed.has_springs = true;
   bed.stats = measure_bed(scene, bed.grains);
   return bed;
 }
@@ -335,8 +338,7 @@ std::string bed_key(const Scene& scene) {
     << ";bed:" << b.material << ',' << b.diameter_min << ',' << b.diameter_max << ',' << b.grains
     << ',' << b.height << ',' << b.file << ',' << b.settle_time_max << ',' << b.rest_energy << ','
     << b.softening << ',' << b.restitution << ',' << b.steps_per_contact << ',' << b.relax_damping
-    << ',' << b.stiffening_damping
-    << ";seed:" << scene.seed;
+    << ',' << b.stiffening_damping << ";seed:" << scene.seed;
   return k.str();
 }
 
@@ -358,6 +360,24 @@ void write_bed(const std::string& path, const Bed& bed, const Scene& scene) {
       h5::write_matrix(g, "position", x, n, 3);
       h5::write_vector(g, "radius", r);
       h5::write_int_vector(g, "material", mat);
+      if (bed.has_springs) {
+        const std::size_t ns = bed.springs.size();
+        std::vector<std::int64_t> a(ns), partner(ns);
+        std::vector<double> shear(3 * ns);
+        for (std::size_t k = 0; k < ns; ++k) {
+          const auto& c = bed.springs[k];
+          a[k] = c.a, partner[k] = c.partner;
+          shear[3 * k] = c.shear.x, shear[3 * k + 1] = c.shear.y, shear[3 * k + 2] = c.shear.z;
+        }
+        auto c = h5::create_group(file, "springs");
+        h5::write_int_vector(c, "grain", a);
+        h5::write_int_vector(c, "partner", partner);
+        h5::write_matrix(c, "shear", shear, ns, 3);
+        h5::write_attribute(c, "note",
+                            "tangential (Mindlin) spring of each contact at rest, in m, as seen "
+                            "from `grain`; partner: a grain index, or -1 - wall index (walls: "
+                            "floor, x=0, x=box_x, y=0, y=box_y)");
+      }
       std::vector<std::int64_t> hist(bed.stats.coordination.begin(), bed.stats.coordination.end());
       if (hist.empty()) hist.push_back(0);
       h5::write_int_vector(file, "coordination_histogram", hist);
@@ -427,6 +447,26 @@ Bed read_bed(const std::string& path) {
                                  ? h5::read_double_attribute(file, "stiffening_damping")
                                  : 0.0;
     bed.origin = h5::read_string_attribute(file, "origin");
+    bed.has_springs = h5::exists(file, "springs");
+    if (bed.has_springs) {
+      const auto a = h5::read_int_vector(file, "springs/grain");
+      const auto partner = h5::read_int_vector(file, "springs/partner");
+      std::size_t srows = 0, scols = 0;
+      const auto shear = h5::read_matrix(file, "springs/shear", srows, scols);
+      if (partner.size() != a.size() || srows != a.size() || (srows > 0 && scols != 3))
+        throw io::InputError(path, "springs", "",
+                             "expected grain (N), partner (N) and shear (N x 3)");
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a[k] < 0 || a[k] >= static_cast<std::int64_t>(rows) ||
+            partner[k] >= static_cast<std::int64_t>(rows) || partner[k] < -5)
+          throw io::InputError(path, "springs", std::to_string(k),
+                               "expected grain and partner indices of the bed's grains (or a "
+                               "wall, -1 to -5)");
+        bed.springs.push_back({static_cast<std::uint32_t>(a[k]),
+                               partner[k],
+                               {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}});
+      }
+    }
   } catch (const io::InputError&) {
     throw;
   } catch (const std::exception& e) {

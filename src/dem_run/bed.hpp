@@ -27,10 +27,14 @@ struct BedStats {
 
 struct Bed {
   std::vector<dem::ParticleSpec> grains;
+  // The tangential springs of its contacts at rest (prepared beds): without them the friction
+  // that holds the packing is gone, and the whole bed starts to re-settle at the first step.
+  std::vector<dem::SpringRecord> springs;
+  bool has_springs = false;  // false: an imported bed, or a file from before they were stored
   BedStats stats;
-  std::string origin;        // "prepared" or "imported from <file>"
-  double settle_time = 0.0;  // s of simulated deposition (prepared beds)
-  double softening = 1.0;    // E was divided by this during deposition, then restored
+  std::string origin;                   // "prepared" or "imported from <file>"
+  double settle_time = 0.0;             // s of simulated deposition (prepared beds)
+  double softening = 1.0;               // E was divided by this during deposition, then restored
   double deposition_restitution = 0.0;  // e of every contact during deposition (0: the scene's)
   double relax_damping = 0.0;           // 1/s, background drag after the fall (0: none)
   double stiffening_damping = 0.0;      // 1/s, background drag while re-stiffening

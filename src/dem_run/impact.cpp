@@ -124,8 +124,9 @@ dem::Engine load_checkpoint(const std::string& path, double v0, Loop& loop, Impa
 
 }  // namespace
 
-ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains, double v0,
-                        int threads, const std::function<void(const ImpactProgress&)>& progress,
+ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
+                        const std::vector<dem::SpringRecord>& springs, double v0, int threads,
+                        const std::function<void(const ImpactProgress&)>& progress,
                         const CheckpointOptions& checkpoint) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cx = 0.5 * scene.box_x, cy = 0.5 * scene.box_y;
@@ -141,6 +142,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
                                     scene.projectile_material, v0, 0.0);
     loop.z0 = ps[loop.proj].position.z;
     engine.emplace(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
+    if (!springs.empty()) engine->set_springs(springs);  // grain ids are the bed's indices
     r.v0 = v0;
     r.mass = engine->mass(loop.proj);
     r.diameter = scene.projectile.diameter;
@@ -209,6 +211,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
         p.time = t, p.t_max = scene.run.t_max, p.depth = r.z.back(), p.speed = r.v.back();
         p.steps_per_second = static_cast<double>(e.steps() - steps_at_report) / since;
         p.eta_seconds = (scene.run.t_max - t) / e.dt() / std::max(1.0, p.steps_per_second);
+        if (scene.sleep.enabled) p.awake = e.awake_count(), p.particles = e.size();
         progress(p);
         last_report = now;
         steps_at_report = e.steps();

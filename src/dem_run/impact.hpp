@@ -24,7 +24,7 @@ struct ImpactResult {
   std::vector<double> t, z, v, F, F_avg;  // s, m, m/s, N (z, v down; F resists the motion)
   std::vector<double> contacts;           // projectile contacts per sample
   double depth = 0.0, t_stop = 0.0;
-  std::string ended;  // "rest", "t_max" or "interrupted"
+  std::string ended;               // "rest", "t_max" or "interrupted"
   std::string engine = "dem_run";  // or "lammps"
   double dt = 0.0;
   long steps = 0;
@@ -36,6 +36,7 @@ struct ImpactResult {
 struct ImpactProgress {
   double time = 0.0, t_max = 0.0, depth = 0.0, speed = 0.0, steps_per_second = 0.0,
          eta_seconds = 0.0;
+  std::size_t awake = 0, particles = 0;  // awake counts only with sleeping on (else 0)
 };
 
 // The stop rule, one sample at a time: at rest once |v| has stayed below `threshold` while the
@@ -62,8 +63,10 @@ struct CheckpointOptions {
   bool resume = false;
 };
 
-ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains, double v0,
-                        int threads, const std::function<void(const ImpactProgress&)>& progress,
+// springs: the bed's contact springs at rest (Bed::springs), restored before the first step.
+ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
+                        const std::vector<dem::SpringRecord>& springs, double v0, int threads,
+                        const std::function<void(const ImpactProgress&)>& progress,
                         const CheckpointOptions& checkpoint = {});
 
 }  // namespace gi::dem_run

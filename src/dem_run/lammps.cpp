@@ -171,8 +171,12 @@ Deck new_deck(const Scene& scene, const std::string& dir, const std::string& nam
 
 }  // namespace
 
-HertzArguments pair_arguments(const dem::PairMaterial& p) { return solve_arguments(p); }
-HertzArguments wall_arguments(const dem::PairMaterial& p) { return solve_arguments(p); }
+HertzArguments pair_arguments(const dem::PairMaterial& p) {
+  return solve_arguments(p);
+}
+HertzArguments wall_arguments(const dem::PairMaterial& p) {
+  return solve_arguments(p);
+}
 
 Deck write_impact_deck(const Scene& scene, const std::vector<dem::ParticleSpec>& grains, double v0,
                        const std::string& dir, const std::string& name) {
@@ -200,13 +204,14 @@ Deck write_impact_deck(const Scene& scene, const std::vector<dem::ParticleSpec>&
   // Runs in chunks of a quarter of the hold; stops after five chunks in a row slow at every step
   // and touching at their end (so that the stop rule, applied afterwards to the whole trace as in
   // run_impact, holds) or at t_max.
-  const long chunk = std::max(per_sample, std::lround(0.25 * scene.run.hold / d.dt / per_sample) *
-                                              per_sample);
+  const long chunk =
+      std::max(per_sample, std::lround(0.25 * scene.run.hold / d.dt / per_sample) * per_sample);
   const long p = d.projectile;
   std::ostringstream in;
   in << preamble(scene, d.data, table, d.dt, probe.skin());
   in << "\n# the projectile (atom " << p << "): depth, speed (down), contact force (up), contacts\n"
-     << fmt::format("variable t equal time\nvariable z equal z[{}]\nvariable vz equal vz[{}]\n", p, p)
+     << fmt::format("variable t equal time\nvariable z equal z[{}]\nvariable vz equal vz[{}]\n", p,
+                    p)
      << fmt::format("variable fc equal fz[{}]+mass[{}]*{:.17g}\n", p, p, kGravity)
      << "compute pcontacts all contact/atom\n"
      << fmt::format("variable nc equal c_pcontacts[{}]\n", p)
@@ -219,23 +224,22 @@ Deck write_impact_deck(const Scene& scene, const std::vector<dem::ParticleSpec>&
      // thermo output (at every run's last step) evaluates the per-atom compute in v_nc, which
      // keeps it current for the checks between chunks
      << "thermo_style custom step time v_z v_vz v_fc v_nc cpuremain\n"
-     << fmt::format("thermo {}\n", std::max(1L, 20 * chunk))
-     << "run 0 post no\n"
+     << fmt::format("thermo {}\n", std::max(1L, 20 * chunk)) << "run 0 post no\n"
      << "print \"${t} ${z} ${vz} ${fc} ${nc}\" file " << fs::path(d.output).filename().string()
      << " screen no\n"
      << wall_fixes(scene, table)
-     << fmt::format("fix trace all print {} \"${{t}} ${{z}} ${{vz}} ${{fc}} ${{nc}}\" append {} "
-                    "screen no\n",
-                    per_sample, fs::path(d.output).filename().string())
+     << fmt::format(
+            "fix trace all print {} \"${{t}} ${{z}} ${{vz}} ${{fc}} ${{nc}}\" append {} "
+            "screen no\n",
+            per_sample, fs::path(d.output).filename().string())
      << "variable quiet equal 0\n"
      << fmt::format("run {} post no\n", chunk)  // with setup: the print fix is new
      << "label chunk\n"
      << "if \"${slow} == 1\" then \"variable quiet equal $(v_quiet+1)\" else \"variable quiet "
         "equal 0\"\n"
      << "if \"${quiet} >= 5\" then \"jump SELF done\"\n"
-     << fmt::format(
-            "if \"${{t}} < {:.17g}\" then \"run {} pre no post no\" \"jump SELF chunk\"\n",
-            scene.run.t_max - per_sample * d.dt, chunk)  // (within a sample of t_max: done)
+     << fmt::format("if \"${{t}} < {:.17g}\" then \"run {} pre no post no\" \"jump SELF chunk\"\n",
+                    scene.run.t_max - per_sample * d.dt, chunk)  // (within a sample of t_max: done)
      << "label done\n";
   std::ofstream(d.input) << in.str();
   return d;
@@ -256,8 +260,10 @@ Deck write_particles_deck(const Scene& scene, const std::string& dir, const std:
     atoms.push_back({p, p.material + 1});
     lo = std::min(lo, p.position.z - 4 * p.radius), hi = std::max(hi, p.position.z + 4 * p.radius);
     if (scene.walls().empty()) {
-      xlo = std::min(xlo, p.position.x - 4 * p.radius), xhi = std::max(xhi, p.position.x + 4 * p.radius);
-      ylo = std::min(ylo, p.position.y - 4 * p.radius), yhi = std::max(yhi, p.position.y + 4 * p.radius);
+      xlo = std::min(xlo, p.position.x - 4 * p.radius),
+      xhi = std::max(xhi, p.position.x + 4 * p.radius);
+      ylo = std::min(ylo, p.position.y - 4 * p.radius),
+      yhi = std::max(yhi, p.position.y + 4 * p.radius);
     }
   }
   if (!scene.walls().empty()) lo = 0.0;
@@ -292,8 +298,8 @@ Deck write_particles_deck(const Scene& scene, const std::string& dir, const std:
   const long steps = std::lround(std::ceil(scene.run.t_max / d.dt / per_sample)) * per_sample;
   in << "run 0 post no\n"
      << "print \"" << line << "\" file " << out << " screen no\n"
-     << wall_fixes(scene, table) << "fix tracks all print " << per_sample << " \"" << line << "\" append " << out
-     << " screen no\n"
+     << wall_fixes(scene, table) << "fix tracks all print " << per_sample << " \"" << line
+     << "\" append " << out << " screen no\n"
      << "run " << steps << '\n';
   std::ofstream(d.input) << in.str();
   return d;
@@ -317,8 +323,8 @@ std::string command_line(const Deck& deck, const std::string& lmp, int ranks) {
   const std::string log = fs::path(deck.log).filename().string();
   std::string mpi;
   if (ranks > 1) mpi = fmt::format("mpirun -np {} ", ranks);
-  return fmt::format("cd '{}' && {}'{}' -in {} -log {} -screen none", deck.directory, mpi, lmp,
-                     in, log);
+  return fmt::format("cd '{}' && {}'{}' -in {} -log {} -screen none", deck.directory, mpi, lmp, in,
+                     log);
 }
 
 void run(const Deck& deck, const std::string& lmp, int ranks) {
@@ -354,9 +360,8 @@ std::vector<std::vector<double>> read_columns(const std::string& path, std::size
     std::vector<double> row;
     double x = 0.0;
     while (s >> x) row.push_back(x);
-    if (row.size() != columns || !std::all_of(row.begin(), row.end(), [](double v) {
-          return std::isfinite(v);
-        }))
+    if (row.size() != columns ||
+        !std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); }))
       throw io::InputError(path, "line " + std::to_string(number), line,
                            fmt::format("expected {} finite numbers", columns));
     rows.push_back(std::move(row));
@@ -403,7 +408,8 @@ ParticleRun read_particles(const Deck& deck, const Scene& scene) {
   ParticleRun run;
   run.engine = "lammps";
   run.dt = deck.dt;
-  for (long id : deck.tracked) run.tracks.push_back({static_cast<std::uint32_t>(id - 1), {}, {}, {}, {}, {}});
+  for (long id : deck.tracked)
+    run.tracks.push_back({static_cast<std::uint32_t>(id - 1), {}, {}, {}, {}, {}});
   for (const auto& row : rows) {
     if (!run.tracks.empty() && !run.tracks[0].t.empty() && !(row[0] > run.tracks[0].t.back()))
       continue;

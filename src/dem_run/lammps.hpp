@@ -37,14 +37,14 @@ HertzArguments wall_arguments(const dem::PairMaterial& p);
 
 struct Deck {
   std::string directory;
-  std::string input;     // in.<name>
-  std::string data;      // <name>.data
-  std::string output;    // what LAMMPS writes (trace or tracks, whitespace-separated columns)
-  std::string log;       // log.<name>
-  long projectile = 0;   // LAMMPS atom id of the projectile (impacts)
-  double z0 = 0.0;       // its centre at first contact (m)
-  double mass = 0.0;     // kg
-  double dt = 0.0;       // s
+  std::string input;          // in.<name>
+  std::string data;           // <name>.data
+  std::string output;         // what LAMMPS writes (trace or tracks, whitespace-separated columns)
+  std::string log;            // log.<name>
+  long projectile = 0;        // LAMMPS atom id of the projectile (impacts)
+  double z0 = 0.0;            // its centre at first contact (m)
+  double mass = 0.0;          // kg
+  double dt = 0.0;            // s
   std::vector<long> tracked;  // atom ids written (explicit scenes)
 };
 

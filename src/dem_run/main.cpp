@@ -74,8 +74,11 @@ Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::pa
   bed_path = (dir / "bed.h5").string();
   if (std::filesystem::exists(bed_path)) {
     auto file = gi::io::hdf5::open_read(bed_path);
+    // A bed written before the contact springs were stored is prepared again: it would not
+    // start at rest.
     if (file && gi::io::hdf5::has_attribute(file, "bed_key") &&
-        gi::io::hdf5::read_string_attribute(file, "bed_key") == bed_key(scene)) {
+        gi::io::hdf5::read_string_attribute(file, "bed_key") == bed_key(scene) &&
+        gi::io::hdf5::exists(file, "springs")) {
       if (!a.quiet)
         std::cerr << "dem_run: reusing the bed " << bed_path
                   << " (same materials, container, bed and seed)\n";
@@ -192,6 +195,11 @@ int run(const Arguments& a) {
   if (bed.deposition_restitution > 0.0)
     fmt::print(", restitution {:g} while depositing", bed.deposition_restitution);
   fmt::print("\n  file: {}\n", bed_path);
+  if (!bed.has_springs && !a.quiet)
+    std::cerr << "dem_run: note: " << bed_path
+              << " stores no contact springs (an imported bed, or one written before they were "
+                 "stored): friction starts from zero, so the packing re-settles slightly in the "
+                 "first steps and sleeping grains wake; prepare the bed again for a static start\n";
   if (a.prepare_only) return 0;
 
   const std::vector<double> speeds = a.speeds.empty() ? scene.projectile.speeds : a.speeds;
@@ -231,14 +239,16 @@ int run(const Arguments& a) {
         std::cerr << fmt::format(
                          "\r\033[K[v0 = {:g} m/s] t = {:.3f}/{:.1f} ms  {:.3g} steps/s  ETA {:.0f} "
                          "s  z = {:.2f} mm  "
-                         "v = {:.3f} m/s",
+                         "v = {:.3f} m/s{}",
                          v0, 1e3 * p.time, 1e3 * p.t_max, p.steps_per_second, p.eta_seconds,
-                         1e3 * p.depth, p.speed)
+                         1e3 * p.depth, p.speed,
+                         p.particles > 0 ? fmt::format("  awake {}/{}", p.awake, p.particles)
+                                         : std::string())
                   << std::flush;
     };
     const std::string stem = (dir / ("impact-v" + speed_name(v0))).string();
     const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume};
-    const ImpactResult r = run_impact(scene, bed.grains, v0, per_impact, progress, cp);
+    const ImpactResult r = run_impact(scene, bed.grains, bed.springs, v0, per_impact, progress, cp);
     ++done;
     if (r.ended == "interrupted")
       return fmt::format(
@@ -332,7 +342,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--ranks", a.ranks, "MPI ranks for --engine lammps (mpirun -np N)")
       ->capture_default_str();
-  app.add_flag("--no-run", a.no_run, "with --engine lammps: write the decks and print how to run them");
+  app.add_flag("--no-run", a.no_run,
+               "with --engine lammps: write the decks and print how to run them");
   app.add_flag("--import", a.import,
                "with --engine lammps: read back the output of decks run by hand");
   app.footer(

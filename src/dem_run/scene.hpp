@@ -20,9 +20,9 @@ struct BedSpec {
   double rest_energy = 1e-5;                      // at rest: kinetic energy per grain below this
                                                   // fraction of m g d (mean grain)
   double softening = 1.0;                         // E divided by this during deposition
-  double restitution = 0.0;        // e of every contact during deposition; 0 = the materials'
-  double steps_per_contact = 20.0;  // time step of the deposition (the impact: run's own)
-  double relax_damping = 0.0;  // 1/s: background drag once the column has fallen (0 = none)
+  double restitution = 0.0;          // e of every contact during deposition; 0 = the materials'
+  double steps_per_contact = 20.0;   // time step of the deposition (the impact: run's own)
+  double relax_damping = 0.0;        // 1/s: background drag once the column has fallen (0 = none)
   double stiffening_damping = -1.0;  // 1/s while re-stiffening; < 0: 10 x relax_damping
 };
 

@@ -289,6 +289,62 @@ TEST(Sleeping, AnImpactGivesTheSameTrajectoryWithAndWithoutSleeping) {
   EXPECT_NEAR(on.depth / off.depth, 1.0, 0.01);
 }
 
+// A packing at rest restarted from its positions alone has lost the friction that held it; with
+// its contact springs (what dem_run stores in a bed file) it restarts balanced and stays still.
+struct Restart {
+  double worst_imbalance = 0.0;  // max over grains of |contact force + m g| / (m g) at restart
+  double fastest = 0.0;          // the fastest grain after 2 ms, m/s
+};
+
+Restart restart_settled_bed(bool with_springs) {
+  const SoftScene& scene = settled_soft_scene();
+  std::vector<ParticleSpec> ps = scene.engine.particle_specs();
+  for (ParticleSpec& p : ps) p.velocity = {}, p.spin = {};
+  EngineSettings s;
+  s.expected_speed = 2.0;
+  s.threads = 1;
+  s.guard.max_overlap = 0.2;
+  Material steel = soft();
+  steel.density = 7800.0;
+  Engine en(MaterialTable({soft(), steel}), testing::open_box(0.05, 0.05), ps, s);
+  if (with_springs) en.set_springs(scene.engine.springs());
+  Restart out;
+  const double g = 9.81;
+  for (std::uint32_t id = 0; id < scene.projectile; ++id) {
+    const Vec3 net = en.contact_force(id) + Vec3{0, 0, -g * en.mass(id)};
+    out.worst_imbalance = std::max(out.worst_imbalance, norm(net) / (g * en.mass(id)));
+  }
+  for (long k = 0, n = static_cast<long>(0.002 / en.dt()); k < n; ++k) {
+    en.step();
+    en.set_velocity(scene.projectile, {}, {});
+  }
+  for (std::uint32_t id = 0; id < scene.projectile; ++id)
+    out.fastest = std::max(out.fastest, norm(en.velocity(id)));
+  return out;
+}
+
+TEST(Springs, ABedRestartedWithItsContactSpringsIsBalancedAndStaysAtRest) {
+  const Restart with = restart_settled_bed(true);
+  const Restart without = restart_settled_bed(false);
+  std::printf(
+      "restart: worst imbalance %.3g (springs) vs %.3g (none) of the weight; fastest "
+      "grain after 2 ms %.3g vs %.3g m/s\n",
+      with.worst_imbalance, without.worst_imbalance, with.fastest, without.fastest);
+  // The settled bed moved at under 1 mm/s: its forces balance the weights to a few percent.
+  EXPECT_LT(with.worst_imbalance, 0.1);
+  EXPECT_GT(without.worst_imbalance, 0.3) << "friction carries part of the load at rest";
+  EXPECT_LT(with.fastest, 1e-3);  // still at rest (the bed's own criterion: |v| < 1 mm/s)
+  EXPECT_GT(without.fastest, 3.0 * with.fastest);
+}
+
+TEST(Springs, ARecordForAPairOutOfReachIsRejected) {
+  Engine en = settled_soft_scene().engine;
+  std::vector<SpringRecord> bad{{0, static_cast<std::int64_t>(en.size()) - 1, {1e-6, 0, 0}}};
+  EXPECT_THROW(en.set_springs(bad), std::invalid_argument);  // grain 0 and the projectile
+  bad = {{0, -99, {}}};
+  EXPECT_THROW(en.set_springs(bad), std::invalid_argument);  // no such wall
+}
+
 bool same_bits(const std::vector<ParticleSpec>& a, const std::vector<ParticleSpec>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t k = 0; k < a.size(); ++k) {

@@ -142,8 +142,8 @@ TEST(ThreadsDemRunLibrary, AWholeImpactIsBitwiseIdenticalOnOneAndTwoThreads) {
   dem_run::Scene scene = dem_run::load_scene(
       "small", {"bed.grains=300", "run.min_particles_per_thread=1", "run.t_max=0.003"});
   const dem_run::Bed bed = dem_run::prepare_bed(scene, 1, {});
-  const dem_run::ImpactResult one = dem_run::run_impact(scene, bed.grains, 2.0, 1, {});
-  const dem_run::ImpactResult two = dem_run::run_impact(scene, bed.grains, 2.0, 2, {});
+  const dem_run::ImpactResult one = dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 1, {});
+  const dem_run::ImpactResult two = dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 2, {});
   ASSERT_EQ(one.t.size(), two.t.size());
   EXPECT_EQ(one.z, two.z);
   EXPECT_EQ(one.v, two.v);
