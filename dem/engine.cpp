@@ -110,6 +110,23 @@ struct Engine::State {
   // only they can have a changed balance, so only they are tested for waking. A sleeper whose
   // partners all sleep has frozen contacts, the forces of its last (negative) test.
   std::vector<std::uint8_t> touched;
+  // Per chunk of kPairChunk pairs (global index k / kPairChunk): the number of awake ends. A
+  // chunk at zero holds only frozen pairs and is skipped whole; counts follow every sleep or
+  // wake, and are recounted after a rebuild or a change from outside (chunks_dirty).
+  std::vector<int> chunk_awake;
+  bool chunks_dirty = true;
+  void count_chunks() {
+    chunk_awake.assign((pi.size() + kPairChunk - 1) / kPairChunk, 0);
+    for (std::size_t k = 0; k < pi.size(); ++k)
+      chunk_awake[k / kPairChunk] += awake[pi[k]] + awake[pj[k]];
+    chunks_dirty = false;
+  }
+  void count_change(std::uint32_t p, int delta) {  // p fell asleep (-1) or woke (+1)
+    if (chunks_dirty) return;
+    for (std::uint32_t q = inc_start[p]; q < inc_start[p + 1]; ++q)
+      std::atomic_ref<int>(chunk_awake[(inc[q] & ~kSideJ) / kPairChunk])
+          .fetch_add(delta, std::memory_order_relaxed);
+  }
 
   // Guards.
   double e_min = std::numeric_limits<double>::infinity();
@@ -495,6 +512,7 @@ void Engine::State::rebuild() {
     wc_start[p + 1] = static_cast<std::uint32_t>(wc_wall.size());
   }
   travel = 0.0;
+  chunks_dirty = true;
   ++rebuilds;
   times.neighbor += seconds_since(t0);
 }
@@ -564,6 +582,8 @@ void Engine::State::pair_forces() {
   const bool stale = records_stale;
   const bool record_all = settings.sleep.enabled;
   records_stale = false;
+  const bool skip_frozen = record_all && !stale;
+  if (record_all && chunks_dirty) count_chunks();
   std::size_t worst = P;  // first pair (lowest index) over the overlap guard
 #pragma omp parallel num_threads(blocks)
   {
@@ -580,8 +600,10 @@ void Engine::State::pair_forces() {
       // predictor loses, and each miss stalls the long dependent chain of a contact), the
       // second computes their forces in list order, so the sums and their bits are unchanged.
       std::uint32_t touching[kPairChunk];
-      for (std::size_t k0 = block_begin[blk]; k0 < block_begin[blk + 1]; k0 += kPairChunk) {
-        const std::size_t k1 = std::min(k0 + kPairChunk, block_begin[blk + 1]);
+      // Chunks follow the global chunk grid, so that a whole frozen chunk can be skipped.
+      for (std::size_t k0 = block_begin[blk], k1 = k0; k0 < block_begin[blk + 1]; k0 = k1) {
+        k1 = std::min((k0 / kPairChunk + 1) * kPairChunk, block_begin[blk + 1]);
+        if (skip_frozen && chunk_awake[k0 / kPairChunk] == 0) continue;
         std::size_t nt = 0;
         for (std::size_t k = k0; k < k1; ++k) {
           const std::uint32_t a = pi[k], b = pj[k];
@@ -768,8 +790,10 @@ void Engine::State::sleep_update() {
     if (sleeping && touches_active) {
       awake[p] = 1;
       quiet[p] = 0;
+      count_change(static_cast<std::uint32_t>(p), +1);
     } else if (!sleeping && !touches_active) {
       awake[p] = 0;
+      count_change(static_cast<std::uint32_t>(p), -1);
       v[p] = {}, w[p] = {};
     }
   }
@@ -951,6 +975,7 @@ Engine Engine::load(std::istream& in) {
   r.vec(s.r), r.vec(s.m), r.vec(s.inv_m), r.vec(s.inv_i), r.vec(s.mat);
   r.vec(s.awake), r.vec(s.can_sleep), r.vec(s.quiet), r.vec(s.id), r.vec(s.slot), r.vec(s.reach);
   s.touched.assign(s.awake.size(), 1);  // test every sleeper once: no state needs saving
+  s.chunks_dirty = true;
   r.vec(s.pi), r.vec(s.pj), r.vec(s.pc), r.vec(s.pshear), r.vec(s.poverlap), r.vec(s.pnormal);
   r.vec(s.pforce), r.vec(s.pcross), r.vec(s.inc_start), r.vec(s.inc);
   s.blocks = r.pod<int>();
@@ -1046,6 +1071,7 @@ int Engine::contact_count(std::uint32_t id) const {
 
 void Engine::set_velocity(std::uint32_t id, const Vec3& v, const Vec3& spin) {
   const std::uint32_t p = s_->slot.at(id);
+  if (!s_->awake[p]) s_->chunks_dirty = true;
   s_->v[p] = v, s_->w[p] = spin, s_->awake[p] = 1, s_->quiet[p] = 0;
   s_->restart_energy_guard();
 }
@@ -1053,6 +1079,7 @@ void Engine::set_velocity(std::uint32_t id, const Vec3& v, const Vec3& spin) {
 void Engine::set_position(std::uint32_t id, const Vec3& x) {
   if (!is_finite(x)) throw std::invalid_argument("Engine::set_position: non-finite position");
   const std::uint32_t p = s_->slot.at(id);
+  if (!s_->awake[p]) s_->chunks_dirty = true;
   s_->x[p] = x, s_->awake[p] = 1, s_->quiet[p] = 0;
   s_->force_rebuild = true;
   s_->restart_energy_guard();
@@ -1061,6 +1088,7 @@ void Engine::set_position(std::uint32_t id, const Vec3& x) {
 void Engine::set_sleep(const SleepSettings& sleep) {
   s_->settings.sleep = sleep;
   if (!sleep.enabled) std::fill(s_->awake.begin(), s_->awake.end(), std::uint8_t{1});
+  s_->chunks_dirty = true;
 }
 void Engine::set_materials(MaterialTable materials, double dt) {
   if (materials.count() != s_->materials.count())
