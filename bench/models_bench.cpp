@@ -85,16 +85,20 @@ int main() {
 
   fmt::print(
       "\n## Exact depth-space path: time per query (depth and t_stop), v0 cycling 1..10 m/s\n\n");
-  fmt::print("| h | f | µs / query | agreement with CVODE rtol 1e-12 (max rel. d, t) |\n");
-  fmt::print("| --- | --- | --- | --- |\n");
+  fmt::print(
+      "| h | f | µs / query | integrand evaluations / query | agreement with CVODE rtol 1e-12 "
+      "(max rel. d, t) |\n");
+  fmt::print("| --- | --- | --- | --- | --- |\n");
   for (auto h : velocity_drag_forms()) {
     for (auto f : depth_resistance_forms()) {
       const auto m = paper_like(h, f);
       const SolveLimits limits{.max_depth = 0.5, .max_time = 2.0};
       CvodeIntegrator tight(CvodeOptions{.rel_tol = 1e-12});
       double err_d = 0.0, err_t = 0.0;
+      long evaluations = 0;
       for (double v0 : speeds) {
         const auto a = exact.solve(m, v0, limits), b = tight.integrate(m, v0, limits);
+        evaluations += a.evaluations;
         err_d = std::max(err_d, std::abs(b.depth / a.depth - 1.0));
         err_t = std::max(err_t, std::abs(b.time / a.time - 1.0));
       }
@@ -103,7 +107,8 @@ int main() {
         volatile double sink = exact.solve(m, 1.0 + (k++ % 10), limits).depth;
         (void)sink;
       });
-      fmt::print("| {} | {} | {:.2f} | {:.1e}, {:.1e} |\n", h, f, seconds * 1e6, err_d, err_t);
+      fmt::print("| {} | {} | {:.2f} | {:.0f} | {:.1e}, {:.1e} |\n", h, f, seconds * 1e6,
+                 static_cast<double>(evaluations) / speeds.size(), err_d, err_t);
     }
   }
   return 0;

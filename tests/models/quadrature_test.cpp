@@ -8,12 +8,18 @@
 namespace gi::models {
 namespace {
 
-TEST(Quadrature, KronrodRuleIsExactForPolynomialsUpToDegree22) {
-  for (int n = 0; n <= 22; ++n) {
+// The 21-point Gauss–Kronrod rule integrates polynomials up to degree 3·10 + 1 = 31 exactly;
+// degree 32 is the first it misses.
+TEST(Quadrature, KronrodRuleIsExactForPolynomialsUpToDegree31) {
+  for (int n = 0; n <= 31; ++n) {
     const auto r =
         integrate_adaptive([n](double x) { return std::pow(x, n); }, 0.0, 2.0, 1e-15, 0.0, 1);
     EXPECT_NEAR(r.value, std::pow(2.0, n + 1) / (n + 1), 1e-13 * std::pow(2.0, n + 1)) << n;
   }
+  // x^32 on [-1, 1]: the rule's error is of order 1e-10 of the integral, far above rounding.
+  const auto r =
+      integrate_adaptive([](double x) { return std::pow(x, 32); }, -1.0, 1.0, 1e-15, 0.0, 1);
+  EXPECT_GT(std::abs(r.value - 2.0 / 33.0), 1e-14);
 }
 
 TEST(Quadrature, SmoothAndPeakedIntegrands) {
@@ -23,7 +29,9 @@ TEST(Quadrature, SmoothAndPeakedIntegrands) {
   const double a = 1e4;
   const auto e = integrate_adaptive([a](double x) { return std::exp(-a * (1.0 - x)); }, 0.0, 1.0);
   EXPECT_TRUE(e.converged);
-  EXPECT_NEAR(e.value, -std::expm1(-a) / a, 1e-13 / a);
+  // Within 3x the requested 1e-13: the error estimate is QUADPACK's heuristic, not a bound, and
+  // ~60 bisected pieces add rounding of that order (measured 1.5e-13).
+  EXPECT_NEAR(e.value, -std::expm1(-a) / a, 3e-13 / a);
 }
 
 TEST(Quadrature, InverseSquareRootSingularityAfterSubstitution) {
