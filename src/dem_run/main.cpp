@@ -195,7 +195,10 @@ int run(const Arguments& a) {
   if (bed.deposition_restitution > 0.0)
     fmt::print(", restitution {:g} while depositing", bed.deposition_restitution);
   fmt::print("\n  file: {}\n", bed_path);
-  if (!bed.has_springs && !a.quiet)
+  // run.restore_springs = false: start from positions alone, as LAMMPS does (comparisons).
+  const std::vector<gi::dem::SpringRecord> springs =
+      scene.run.restore_springs ? bed.springs : std::vector<gi::dem::SpringRecord>{};
+  if (!bed.has_springs && scene.run.restore_springs && !a.quiet)
     std::cerr << "dem_run: note: " << bed_path
               << " stores no contact springs (an imported bed, or one written before they were "
                  "stored): friction starts from zero, so the packing re-settles slightly in the "
@@ -248,7 +251,7 @@ int run(const Arguments& a) {
     };
     const std::string stem = (dir / ("impact-v" + speed_name(v0))).string();
     const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume};
-    const ImpactResult r = run_impact(scene, bed.grains, bed.springs, v0, per_impact, progress, cp);
+    const ImpactResult r = run_impact(scene, bed.grains, springs, v0, per_impact, progress, cp);
     ++done;
     if (r.ended == "interrupted")
       return fmt::format(

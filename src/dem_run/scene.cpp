@@ -303,9 +303,10 @@ Scene parse_scene(const std::string& text, const std::string& source,
       fail(source, "run.max_overlap", sc.run.max_overlap,
            "expected a fraction of the smaller radius in (0, 0.5] (Hertz's law assumes small "
            "overlaps)");
+    sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
     r.finish(
         "dt, steps_per_contact, t_max, stop_ratio, hold, threads, min_particles_per_thread, "
-        "coulomb_truncation, max_overlap");
+        "coulomb_truncation, max_overlap, restore_springs");
   }
   {
     // Off by default for impacts: on s1 it moved t_stop by 41% (docs/benchmarks.md); bed

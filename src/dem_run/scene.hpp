@@ -41,6 +41,7 @@ struct RunSpec {
   int threads = 0;                      // 0 = all cores
   int min_particles_per_thread = 2000;  // fewer per thread: fewer threads (same results)
   bool damping_in_spring = false;       // coulomb_truncation = "spring+damping" (LAMMPS's)
+  bool restore_springs = true;          // start impacts from the bed's contact springs
   double max_overlap = 0.05;            // overlap guard, fraction of the smaller radius
 };
 

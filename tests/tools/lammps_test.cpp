@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -36,7 +36,8 @@ TEST(LammpsMapping, TheRestitutionArgumentGivesOurDampingThroughTsujisPolynomial
 }
 
 TEST(LammpsMapping, HertzArgumentsReproduceOurEffectiveModuli) {
-  dem::MaterialTable t({{"glass", 1520, 6.47e10, 0.3, 0.45, 0.9}, {"steel", 7800, 2e11, 0.28, 0.3, 0.8}});
+  dem::MaterialTable t(
+      {{"glass", 1520, 6.47e10, 0.3, 0.45, 0.9}, {"steel", 7800, 2e11, 0.28, 0.3, 0.8}});
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       const auto& p = t.pair(a, b);
@@ -195,7 +196,8 @@ TEST_F(Lammps, TheSmallBedImpactStopsAtTheSameDepthAndTimeInBothEngines) {
   // from 130 to 82 ms and the depth by 3% (docs/lammps.md), so no engine can be held to 10% there.
   const std::string common =
       " small -q --speeds 2 --set run.stop_ratio=0.02 -o " + quoted(dir_) + " -j 1";
-  const auto ours = run_tool(quoted(tool) + common);
+  // Both from the bed's positions alone: the LAMMPS deck cannot carry our contact springs.
+  const auto ours = run_tool(quoted(tool) + common + " --set run.restore_springs=false");
   ASSERT_EQ(ours.status, 0) << ours.err;
   const auto theirs = run_tool(quoted(tool) + common + " --engine lammps");
   ASSERT_EQ(theirs.status, 0) << theirs.err;
@@ -208,15 +210,17 @@ TEST_F(Lammps, TheSmallBedImpactStopsAtTheSameDepthAndTimeInBothEngines) {
                db = io::hdf5::read_double_attribute(b, "depth");
   const double ta = io::hdf5::read_double_attribute(a, "t_stop"),
                tb = io::hdf5::read_double_attribute(b, "t_stop");
-  std::printf("small bed at 2 m/s: depth %.3f mm (dem_run) vs %.3f mm (LAMMPS); t_stop %.1f vs %.1f ms\n",
-              1e3 * da, 1e3 * db, 1e3 * ta, 1e3 * tb);
+  std::printf(
+      "small bed at 2 m/s: depth %.3f mm (dem_run) vs %.3f mm (LAMMPS); t_stop %.1f vs %.1f ms\n",
+      1e3 * da, 1e3 * db, 1e3 * ta, 1e3 * tb);
   EXPECT_GT(da, 5e-3) << "the projectile must penetrate";
   EXPECT_NEAR(db / da, 1.0, 0.03);
   EXPECT_NEAR(tb / ta, 1.0, 0.10);
   EXPECT_GT(io::hdf5::read_vector(b, "trace/t").size(), 100u);
   // ... and poncelet_fit reads LAMMPS's trace as it reads ours.
-  const auto fit = run_tool(quoted(GI_PONCELET_FIT) + " --trace " +
-                            quoted(dir_ / "impact-v2-lammps.h5") + " -o " + quoted(dir_ / "m.json"));
+  const auto fit =
+      run_tool(quoted(GI_PONCELET_FIT) + " --trace " + quoted(dir_ / "impact-v2-lammps.h5") +
+               " -o " + quoted(dir_ / "m.json"));
   EXPECT_EQ(fit.status, 0) << fit.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "m.json"));
 }
@@ -230,8 +234,8 @@ namespace {
 TEST(LammpsDecks, WithoutRunningTheDeckIsWrittenAndTheCommandPrinted) {
   // The route for a machine without lmp (or a cluster): --no-run writes the deck and prints how
   // to run it; this needs no LAMMPS at all.
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("gi-lammps-norun-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gi-lammps-norun-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto scene = dir / "pair.toml";
   std::ofstream(scene) << kGlass << kHeadOnPair;
@@ -242,8 +246,8 @@ TEST(LammpsDecks, WithoutRunningTheDeckIsWrittenAndTheCommandPrinted) {
   std::ifstream deck(dir / "lammps" / "in.particles");
   std::stringstream text;
   text << deck.rdbuf();
-  for (const char* line : {"pair_style granular", "damping tsuji limit_damping", "fix integrate all nve/sphere",
-                           "read_data particles.data"})
+  for (const char* line : {"pair_style granular", "damping tsuji limit_damping",
+                           "fix integrate all nve/sphere", "read_data particles.data"})
     EXPECT_NE(text.str().find(line), std::string::npos) << line;
   EXPECT_TRUE(std::filesystem::exists(dir / "lammps" / "particles.data"));
   EXPECT_FALSE(std::filesystem::exists(dir / "particles.h5")) << "nothing ran, nothing to read";
@@ -253,7 +257,8 @@ TEST(LammpsDecks, WithoutRunningTheDeckIsWrittenAndTheCommandPrinted) {
 TEST_F(Lammps, ADeckRunByHandIsReadBackWithImport) {
   const auto scene = dir_ / "pair.toml";
   std::ofstream(scene) << kGlass << kHeadOnPair;
-  const std::string base = quoted(tool) + " " + quoted(scene) + " -q --engine lammps -o " + quoted(dir_);
+  const std::string base =
+      quoted(tool) + " " + quoted(scene) + " -q --engine lammps -o " + quoted(dir_);
   const auto written = run_tool(base + " --no-run");
   ASSERT_EQ(written.status, 0) << written.err;
   const auto at = written.out.find("cd '");
