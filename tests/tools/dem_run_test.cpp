@@ -48,6 +48,19 @@ Outcome small_impact(const std::filesystem::path& dir, unsigned seed) {
     const auto x = io::hdf5::read_matrix(bed, "grains/position", rows, cols);
     const auto radius = io::hdf5::read_vector(bed, "grains/radius");
     EXPECT_EQ(rows, 800u);
+    // The contact springs that hold the bed at rest, one per touching contact.
+    const auto grain = io::hdf5::read_int_vector(bed, "springs/grain");
+    const auto partner = io::hdf5::read_int_vector(bed, "springs/partner");
+    std::size_t srows = 0, scols = 0;
+    const auto shear = io::hdf5::read_matrix(bed, "springs/shear", srows, scols);
+    EXPECT_GT(grain.size(), rows) << "a settled bed has more contacts than grains";
+    EXPECT_EQ(partner.size(), grain.size());
+    EXPECT_EQ(srows, grain.size());
+    EXPECT_EQ(scols, 3u);
+    double largest = 0.0;
+    for (double s : shear) largest = std::max(largest, std::abs(s));
+    EXPECT_GT(largest, 0.0) << "friction carries part of the load at rest";
+    EXPECT_LT(largest, 1e-4) << "a spring is a micro-slip, far below a grain radius";
     for (std::size_t k = 0; k < rows; ++k) {  // inside the 4 cm box, above the floor
       EXPECT_GE(x[3 * k] - radius[k], -1e-6);
       EXPECT_LE(x[3 * k] + radius[k], 0.04 + 1e-6);
