@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       {{{}, {}, {}, 0.5 * 3.2e-3, 0}, {{}, {}, {}, 0.5 * 4.8e-3, 0}, {{}, {}, {}, 0.01, 0}}, 5.0,
       50.0);
   ImpactResult ref;
-  for (double dt : {6e-9, 0.5 * auto_dt, auto_dt}) {
+  for (double dt : {6e-9, 0.5 * auto_dt, auto_dt, 2.0 * auto_dt}) {
     first.run.dt = dt;
     const auto t0 = std::chrono::steady_clock::now();
     const ImpactResult r = run_impact(first, bed.grains, bed.springs, 5.0, threads, {});
@@ -86,9 +86,12 @@ int main(int argc, char** argv) {
     if (dt == 6e-9) ref = r;
     const double z = r.z.back(), v = r.v.back(), p = peak(r.F_avg);
     fmt::print("| {:.3g}{} | {} | {:.1f} | {:.5f} | {:.1e} | {:.5f} | {:.1e} | {:.4g} | {:.1e} |\n",
-               dt, dt == auto_dt ? " (auto)" : "", r.steps, wall, 1e3 * z,
-               std::abs(z / ref.z.back() - 1.0), v, std::abs(v / ref.v.back() - 1.0), p,
-               std::abs(p / peak(ref.F_avg) - 1.0));
+               dt,
+               dt == auto_dt         ? " (auto, 50 steps per contact)"
+               : dt == 2.0 * auto_dt ? " (25 steps per contact)"
+                                     : "",
+               r.steps, wall, 1e3 * z, std::abs(z / ref.z.back() - 1.0), v,
+               std::abs(v / ref.v.back() - 1.0), p, std::abs(p / peak(ref.F_avg) - 1.0));
     std::fflush(stdout);
   }
 
@@ -106,6 +109,7 @@ int main(int argc, char** argv) {
   };
   const Case cases[] = {{"sleeping off, dt/2 (reference)", 0.5 * auto_dt, false},
                         {"sleeping off, auto dt", auto_dt, false},
+                        {"sleeping off, 2 x auto dt (25 steps per contact)", 2.0 * auto_dt, false},
                         {"sleeping on, auto dt", auto_dt, true}};
   ImpactResult best;
   for (const Case& c : cases) {
