@@ -41,6 +41,7 @@ struct Arguments {
   bool list = false;
   double checkpoint_every = 600.0;
   double stop_at = 0.0;
+  double log_every = 0.0;  // s; > 0: plain progress lines even when stderr is not a terminal
   bool resume = false;
   std::string engine = "dem";
   int ranks = 1;
@@ -228,9 +229,25 @@ int run(const Arguments& a) {
   const int per_impact = std::max(1, std::min(cap, threads / side_by_side));
   std::mutex io_mutex;  // HDF5 (serial build) and the terminal are used by one impact at a time
   std::atomic<int> done{0};
+  auto text = [](double v0, const ImpactProgress& p) {
+    return fmt::format(
+        "[v0 = {:g} m/s] t = {:.3f}/{:.1f} ms  {:.3g} steps/s  ETA {:.0f} s  z = {:.2f} mm  v = "
+        "{:.3f} m/s{}",
+        v0, 1e3 * p.time, 1e3 * p.t_max, p.steps_per_second, p.eta_seconds, 1e3 * p.depth, p.speed,
+        p.particles > 0 ? fmt::format("  awake {}/{}", p.awake, p.particles) : std::string());
+  };
   auto one = [&](double v0) -> std::string {
+    auto last_log = std::chrono::steady_clock::now();
     auto progress = [&](const ImpactProgress& p) {
-      if (!chatty) return;
+      if (!chatty) {  // a log file: a plain line every --log-every seconds
+        if (a.quiet || !(a.log_every > 0.0)) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_log).count() < a.log_every) return;
+        last_log = now;
+        std::lock_guard<std::mutex> lock(io_mutex);
+        std::cerr << text(v0, p) << std::endl;
+        return;
+      }
       std::lock_guard<std::mutex> lock(io_mutex);
       if (side_by_side > 1)
         std::cerr << fmt::format(
@@ -239,15 +256,7 @@ int run(const Arguments& a) {
                          side_by_side, done.load(), v0, 1e3 * p.time, 1e3 * p.t_max)
                   << std::flush;
       else
-        std::cerr << fmt::format(
-                         "\r\033[K[v0 = {:g} m/s] t = {:.3f}/{:.1f} ms  {:.3g} steps/s  ETA {:.0f} "
-                         "s  z = {:.2f} mm  "
-                         "v = {:.3f} m/s{}",
-                         v0, 1e3 * p.time, 1e3 * p.t_max, p.steps_per_second, p.eta_seconds,
-                         1e3 * p.depth, p.speed,
-                         p.particles > 0 ? fmt::format("  awake {}/{}", p.awake, p.particles)
-                                         : std::string())
-                  << std::flush;
+        std::cerr << "\r\033[K" << text(v0, p) << std::flush;
     };
     const std::string stem = (dir / ("impact-v" + speed_name(v0))).string();
     const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume};
@@ -339,6 +348,10 @@ int main(int argc, char** argv) {
                  "checkpoint and stop each impact at this time after first contact (s), e.g. for a "
                  "job time limit");
   app.add_flag("-q,--quiet", a.quiet, "no progress line on stderr");
+  app.add_option("--log-every", a.log_every,
+                 "when stderr is not a terminal (a log file), a plain progress line every this "
+                 "many seconds (default: none)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--engine", a.engine,
                  "dem (this engine) or lammps: write a LAMMPS deck for the same scene and bed, run "
                  "it with lmp when on the PATH, and read the result back (docs/lammps.md)")
