@@ -111,6 +111,21 @@ TEST_F(DemRun, SmallBedIsAtRestAndAnImpactStopsStablyUnderASeedChange) {
               1e3 * b.depth, 1e3 * a.t_stop, 1e3 * b.t_stop);
 }
 
+TEST_F(DemRun, LogEveryWritesPlainProgressLinesWhenStderrIsAFile) {
+  // run_tool captures stderr in a file: no terminal, so no progress line unless asked for one.
+  const std::string common =
+      quoted(tool) + " small --set bed.grains=300 --set run.t_max=0.002 -j 1 -o " + quoted(dir_);
+  const auto silent = run_tool(common);
+  ASSERT_EQ(silent.status, 0) << silent.err;
+  EXPECT_EQ(silent.err.find("[v0 = 2 m/s] t ="), std::string::npos) << silent.err;
+  std::filesystem::remove(dir_ / "impact-v2.h5");
+  const auto logged = run_tool(common + " --log-every 1e-9");
+  ASSERT_EQ(logged.status, 0) << logged.err;
+  EXPECT_NE(logged.err.find("[v0 = 2 m/s] t ="), std::string::npos) << logged.err;
+  EXPECT_EQ(logged.err.find('\r'), std::string::npos) << "plain lines, no carriage returns";
+  EXPECT_EQ(logged.err.find("\033["), std::string::npos) << "no terminal escapes";
+}
+
 TEST_F(DemRun, ExplicitParticlesReproduceAHertzCollision) {
   const auto scene = dir_ / "pair.toml";
   std::ofstream(scene) << R"([materials.glass]
