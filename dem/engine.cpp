@@ -600,6 +600,8 @@ void Engine::State::pair_forces() {
       // predictor loses, and each miss stalls the long dependent chain of a contact), the
       // second computes their forces in list order, so the sums and their bits are unchanged.
       std::uint32_t touching[kPairChunk];
+      Vec3 separation[kPairChunk];  // x[a] − x[b] of the touching pairs, kept from the first sweep
+      double separation2[kPairChunk];
       // Chunks follow the global chunk grid, so that a whole frozen chunk can be skipped.
       for (std::size_t k0 = block_begin[blk], k1 = k0; k0 < block_begin[blk + 1]; k0 = k1) {
         k1 = std::min((k0 / kPairChunk + 1) * kPairChunk, block_begin[blk + 1]);
@@ -610,9 +612,12 @@ void Engine::State::pair_forces() {
           // Bitwise, not short-circuit, so that the only branch is the rarely taken reset.
           const bool live = stale | (awake[a] | awake[b]);  // both asleep: frozen contact
           const double sum = r[a] + r[b];
-          const bool close = norm2(x[a] - x[b]) < sum * sum;
+          const Vec3 d = x[a] - x[b];
+          const double dist2 = norm2(d);
+          const bool close = dist2 < sum * sum;
           const bool touch = live & close;
           touching[nt] = static_cast<std::uint32_t>(k);
+          separation[nt] = d, separation2[nt] = dist2;
           nt += touch;
           if (live & !close & (poverlap[k] != 0.0)) {  // just separated: forget the contact
             poverlap[k] = 0.0, pnormal[k] = 0.0, pshear[k] = {};
@@ -622,9 +627,9 @@ void Engine::State::pair_forces() {
         for (std::size_t t = 0; t < nt; ++t) {
           const std::size_t k = touching[t];
           const std::uint32_t a = pi[k], b = pj[k];
-          const Vec3 d = x[a] - x[b];
+          const Vec3 d = separation[t];
           const double sum = r[a] + r[b];
-          const double dist = std::sqrt(norm2(d));
+          const double dist = std::sqrt(separation2[t]);
           const Vec3 nrm = d * (1.0 / dist);
           const double xi = sum - dist;
           const double half = 0.5 * xi;
