@@ -113,8 +113,10 @@ TEST_F(DemRun, SmallBedIsAtRestAndAnImpactStopsStablyUnderASeedChange) {
 
 TEST_F(DemRun, LogEveryWritesPlainProgressLinesWhenStderrIsAFile) {
   // run_tool captures stderr in a file: no terminal, so no progress line unless asked for one.
+  // The impact reports its progress every 0.5 s of wall time: 30 ms simulated (~200 000 steps)
+  // last longer than that on any machine.
   const std::string common =
-      quoted(tool) + " small --set bed.grains=300 --set run.t_max=0.002 -j 1 -o " + quoted(dir_);
+      quoted(tool) + " small --set bed.grains=300 --set run.t_max=0.03 -j 1 -o " + quoted(dir_);
   const auto silent = run_tool(common);
   ASSERT_EQ(silent.status, 0) << silent.err;
   EXPECT_EQ(silent.err.find("[v0 = 2 m/s] t ="), std::string::npos) << silent.err;
