@@ -47,7 +47,10 @@ inline constexpr std::array<double, 5> gauss10_w = {
 // to the true error of the Kronrod rule than |K - G| itself.
 inline double kronrod_error(double k_minus_g, double asc) {
   double error = std::abs(k_minus_g);
-  if (asc != 0.0 && error != 0.0) error = asc * std::min(1.0, std::pow(200.0 * error / asc, 1.5));
+  if (asc != 0.0 && error != 0.0) {
+    const double x = 200.0 * error / asc;
+    error = asc * std::min(1.0, x * std::sqrt(x));  // x^1.5
+  }
   return error;
 }
 
