@@ -457,11 +457,24 @@ Bed read_bed(const std::string& path) {
         throw io::InputError(path, "springs", "",
                              "expected grain (N), partner (N) and shear (N x 3)");
       for (std::size_t k = 0; k < a.size(); ++k) {
-        if (a[k] < 0 || a[k] >= static_cast<std::int64_t>(rows) ||
-            partner[k] >= static_cast<std::int64_t>(rows) || partner[k] < -5)
-          throw io::InputError(path, "springs", std::to_string(k),
-                               "expected grain and partner indices of the bed's grains (or a "
-                               "wall, -1 to -5)");
+        if (a[k] < 0 || a[k] >= static_cast<std::int64_t>(rows))
+          throw io::InputError(path, "springs/grain", std::to_string(a[k]),
+                               "expected (record " + std::to_string(k) + ") a grain index in [0, " +
+                                   std::to_string(rows) + ")");
+        if (partner[k] >= static_cast<std::int64_t>(rows) || partner[k] < -5)
+          throw io::InputError(path, "springs/partner", std::to_string(partner[k]),
+                               "expected (record " + std::to_string(k) + ") a grain index in [0, " +
+                                   std::to_string(rows) + ") or a wall, -1 to -5");
+        if (partner[k] >= 0) {  // a spring belongs to a touching pair (10 % slack)
+          const auto i = static_cast<std::size_t>(a[k]), j = static_cast<std::size_t>(partner[k]);
+          const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
+                       dz = x[3 * i + 2] - x[3 * j + 2];
+          if (!(std::sqrt(dx * dx + dy * dy + dz * dz) < 1.1 * (r[i] + r[j])))
+            throw io::InputError(path, "springs/partner", std::to_string(partner[k]),
+                                 "expected (record " + std::to_string(k) +
+                                     ") a grain touching grain " + std::to_string(a[k]) +
+                                     "; the springs do not belong to these positions");
+        }
         bed.springs.push_back({static_cast<std::uint32_t>(a[k]),
                                partner[k],
                                {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}});

@@ -142,7 +142,15 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
                                     scene.projectile_material, v0, 0.0);
     loop.z0 = ps[loop.proj].position.z;
     engine.emplace(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
-    if (!springs.empty()) engine->set_springs(springs);  // grain ids are the bed's indices
+    if (!springs.empty()) {  // grain ids are the bed's indices
+      try {
+        engine->set_springs(springs);
+      } catch (const std::invalid_argument& e) {
+        throw io::InputError(
+            std::string("the bed's contact springs do not belong to its grains (") + e.what() +
+            "); prepare the bed again");
+      }
+    }
     r.v0 = v0;
     r.mass = engine->mass(loop.proj);
     r.diameter = scene.projectile.diameter;

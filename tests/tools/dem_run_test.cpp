@@ -128,6 +128,41 @@ TEST_F(DemRun, LogEveryWritesPlainProgressLinesWhenStderrIsAFile) {
   EXPECT_EQ(logged.err.find("\033["), std::string::npos) << "no terminal escapes";
 }
 
+TEST_F(DemRun, ABedWhoseSpringsDoNotBelongToItsGrainsIsRejectedWithTheFileAndKey) {
+  const dem_run::Scene scene = dem_run::load_scene("small", {"bed.grains=300"});
+  const dem_run::Bed bed = dem_run::prepare_bed(scene, 1, {});
+  ASSERT_TRUE(bed.has_springs);
+  ASSERT_FALSE(bed.springs.empty());
+  auto farthest = [&](std::uint32_t a) {  // the grain farthest from grain a
+    std::uint32_t best = a;
+    double d2 = 0.0;
+    for (std::uint32_t j = 0; j < bed.grains.size(); ++j) {
+      const double e = dem::norm2(bed.grains[j].position - bed.grains[a].position);
+      if (e > d2) d2 = e, best = j;
+    }
+    return best;
+  };
+  struct Case {
+    std::int64_t partner;
+    const char* says;
+  };
+  const std::uint32_t a = bed.springs.front().a;
+  for (const Case& c : {Case{farthest(a), "a grain touching grain"}, Case{99999, "[0, 300)"}}) {
+    dem_run::Bed bad = bed;
+    bad.springs.front().partner = c.partner;
+    const auto file = dir_ / "bad-bed.h5";
+    dem_run::write_bed(file.string(), bad, scene);
+    const auto r = run_tool(quoted(tool) + " small -q --set bed.grains=300 --bed " + quoted(file) +
+                            " -o " + quoted(dir_ / "out"));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("bad-bed.h5: springs/partner = " + std::to_string(c.partner)),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "out" / "impact-v2.h5"));
+  }
+}
+
 TEST_F(DemRun, ExplicitParticlesReproduceAHertzCollision) {
   const auto scene = dir_ / "pair.toml";
   std::ofstream(scene) << R"([materials.glass]
