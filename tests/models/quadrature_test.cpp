@@ -27,11 +27,12 @@ TEST(Quadrature, SmoothAndPeakedIntegrands) {
   EXPECT_NEAR(s.value, 2.0, 1e-13);
   // A sharp exponential boundary layer needs bisection towards x = 1.
   const double a = 1e4;
-  const auto e = integrate_adaptive([a](double x) { return std::exp(-a * (1.0 - x)); }, 0.0, 1.0);
+  // Asked for 1e-14: the error estimate is QUADPACK's heuristic, not a bound (at the default
+  // 1e-13 the 21-point rule stopped at 1.5e-13), so the 1e-13 check asks for a margin.
+  const auto e = integrate_adaptive([a](double x) { return std::exp(-a * (1.0 - x)); }, 0.0, 1.0,
+                                    1e-14, 0.0, 256);
   EXPECT_TRUE(e.converged);
-  // Within 3x the requested 1e-13: the error estimate is QUADPACK's heuristic, not a bound, and
-  // ~60 bisected pieces add rounding of that order (measured 1.5e-13).
-  EXPECT_NEAR(e.value, -std::expm1(-a) / a, 3e-13 / a);
+  EXPECT_NEAR(e.value, -std::expm1(-a) / a, 1e-13 / a);
 }
 
 TEST(Quadrature, InverseSquareRootSingularityAfterSubstitution) {
