@@ -5,8 +5,13 @@ add_library(gi_dem
   time_step.cpp
   neighbor_list.cpp
   engine.cpp
+  contact_batch.cpp
   impact_setup.cpp
 )
 add_library(gi::dem ALIAS gi_dem)
 target_include_directories(gi_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gi_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE gi_warnings)
+# The batched contact law: no fused multiply-add (each vector lane rounds as the scalar law) and
+# no errno from sqrt (so that it vectorizes); see contact_batch.hpp.
+set_source_files_properties(contact_batch.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-fno-math-errno")

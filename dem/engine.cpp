@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include "dem/binary_archive.hpp"
+#include "dem/contact_batch.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/time_step.hpp"
 
@@ -90,6 +91,7 @@ struct Engine::State {
   // fall changes no bit of the result: they can follow measured times.
   int blocks = 1;
   std::vector<double> block_seconds;  // pair-phase time per block since the last rebuild
+  std::vector<ContactBatch> batches;  // per thread: staging of the pair loop's contacts
   std::vector<std::size_t> block_begin;
   std::vector<std::size_t> slot_begin;  // particle ranges that follow the blocks (same threads
                                         // touch the same particles in every phase)
@@ -584,6 +586,8 @@ void Engine::State::pair_forces() {
   records_stale = false;
   const bool skip_frozen = record_all && !stale;
   if (record_all && chunks_dirty) count_chunks();
+  if (batches.size() < static_cast<std::size_t>(blocks))
+    batches.resize(static_cast<std::size_t>(blocks));
   std::size_t worst = P;  // first pair (lowest index) over the overlap guard
 #pragma omp parallel num_threads(blocks)
   {
@@ -602,6 +606,7 @@ void Engine::State::pair_forces() {
       std::uint32_t touching[kPairChunk];
       Vec3 separation[kPairChunk];  // x[a] − x[b] of the touching pairs, kept from the first sweep
       double separation2[kPairChunk];
+      ContactBatch& batch = batches[static_cast<std::size_t>(omp_get_thread_num())];
       // Chunks follow the global chunk grid, so that a whole frozen chunk can be skipped.
       for (std::size_t k0 = block_begin[blk], k1 = k0; k0 < block_begin[blk + 1]; k0 = k1) {
         k1 = std::min((k0 / kPairChunk + 1) * kPairChunk, block_begin[blk + 1]);
@@ -624,24 +629,42 @@ void Engine::State::pair_forces() {
             if (record_all) mark_touched(a, b);
           }
         }
-        for (std::size_t t = 0; t < nt; ++t) {
-          const std::size_t k = touching[t];
-          const std::uint32_t a = pi[k], b = pj[k];
-          const Vec3 d = separation[t];
-          const double sum = r[a] + r[b];
-          const double dist = std::sqrt(separation2[t]);
-          const Vec3 nrm = d * (1.0 / dist);
-          const double xi = sum - dist;
-          const double half = 0.5 * xi;
-          const Vec3 vrel = v[a] - v[b] - cross(w[a] * (r[a] - half) + w[b] * (r[b] - half), nrm);
-          const ContactForce c = hertz_mindlin(pc[k], nrm, xi, vrel, h, fr, pshear[k], lammps_cap);
-          poverlap[k] = xi, pnormal[k] = c.normal;
-          const bool own_a = owner[a] == blk && awake[a], own_b = owner[b] == blk && awake[b];
-          if (own_a) f[a] += c.force, tq[a] -= c.n_cross_ft * (r[a] - half);
-          if (own_b) f[b] -= c.force, tq[b] -= c.n_cross_ft * (r[b] - half);
-          if (!(own_a && own_b) || record_all) pforce[k] = c.force, pcross[k] = c.n_cross_ft;
-          if (record_all) mark_touched(a, b);
-          if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
+        // The touching pairs in batches: staged, computed together (contact_batch.hpp, the
+        // same bits as the scalar law), then summed one by one in list order as before.
+        for (std::size_t t0 = 0; t0 < nt; t0 += kContactBatch) {
+          const std::size_t nb = std::min(kContactBatch, nt - t0);
+          for (std::size_t i = 0; i < nb; ++i) {
+            const std::size_t k = touching[t0 + i];
+            const std::uint32_t a = pi[k], b = pj[k];
+            const Vec3& d = separation[t0 + i];
+            batch.dx[i] = d.x, batch.dy[i] = d.y, batch.dz[i] = d.z;
+            batch.d2[i] = separation2[t0 + i];
+            batch.ra[i] = r[a], batch.rb[i] = r[b];
+            const Vec3 dv = v[a] - v[b];
+            batch.dvx[i] = dv.x, batch.dvy[i] = dv.y, batch.dvz[i] = dv.z;
+            batch.wax[i] = w[a].x, batch.way[i] = w[a].y, batch.waz[i] = w[a].z;
+            batch.wbx[i] = w[b].x, batch.wby[i] = w[b].y, batch.wbz[i] = w[b].z;
+            const ContactConstants& c = pc[k];
+            batch.kn[i] = c.kn, batch.eta[i] = c.eta, batch.kt[i] = c.kt, batch.mu[i] = c.mu;
+            batch.sx[i] = pshear[k].x, batch.sy[i] = pshear[k].y, batch.sz[i] = pshear[k].z;
+          }
+          hertz_mindlin_batch(batch, nb, h, fr, lammps_cap);
+          for (std::size_t i = 0; i < nb; ++i) {
+            const std::size_t k = touching[t0 + i];
+            const std::uint32_t a = pi[k], b = pj[k];
+            const double xi = batch.xi[i];
+            const double half = 0.5 * xi;
+            const Vec3 force{batch.fx[i], batch.fy[i], batch.fz[i]};
+            const Vec3 n_cross_ft{batch.cx[i], batch.cy[i], batch.cz[i]};
+            if (fr) pshear[k] = {batch.sx[i], batch.sy[i], batch.sz[i]};
+            poverlap[k] = xi, pnormal[k] = batch.normal[i];
+            const bool own_a = owner[a] == blk && awake[a], own_b = owner[b] == blk && awake[b];
+            if (own_a) f[a] += force, tq[a] -= n_cross_ft * (r[a] - half);
+            if (own_b) f[b] -= force, tq[b] -= n_cross_ft * (r[b] - half);
+            if (!(own_a && own_b) || record_all) pforce[k] = force, pcross[k] = n_cross_ft;
+            if (record_all) mark_touched(a, b);
+            if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
+          }
         }
       }
       block_seconds[blk] += seconds_since(tb);
