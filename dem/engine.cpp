@@ -96,6 +96,29 @@ struct Engine::State {
   std::vector<std::size_t> slot_begin;  // particle ranges that follow the blocks (same threads
                                         // touch the same particles in every phase)
   std::vector<std::uint32_t> boundary;  // particles with pairs in more than one block
+  // Particle ranges of the finishing pass, one per thread, cut by its own cost (wall contacts
+  // and the record sums of boundary particles) rather than the pair blocks' cost: a bed's floor
+  // layer lies in the first slots, so following the blocks gave one thread every floor contact.
+  // A particle is finished from its own data only, so the cut changes no bit.
+  std::vector<std::size_t> finish_begin;
+  void cut_finish_ranges() {
+    const std::size_t np = n();
+    const int parts = std::max(1, threads());
+    std::vector<double> cost(np);
+    for (std::size_t p = 0; p < np; ++p)
+      cost[p] = 1.0 + 4.0 * (wc_start[p + 1] - wc_start[p]) +
+                (owner[p] < 0 ? 0.5 * (inc_start[p + 1] - inc_start[p]) : 0.0);
+    double total = 0.0;
+    for (double c : cost) total += c;
+    finish_begin.assign(static_cast<std::size_t>(parts) + 1, np);
+    finish_begin[0] = 0;
+    double run = 0.0;
+    int b = 1;
+    for (std::size_t p = 0; p < np && b < parts; ++p) {
+      run += cost[p];
+      if (run >= total * b / parts) finish_begin[static_cast<std::size_t>(b++)] = p + 1;
+    }
+  }
   std::vector<int> owner;
   std::vector<std::vector<std::uint32_t>> block_owned;
 
@@ -513,6 +536,7 @@ void Engine::State::rebuild() {
     }
     wc_start[p + 1] = static_cast<std::uint32_t>(wc_wall.size());
   }
+  cut_finish_ranges();
   travel = 0.0;
   chunks_dirty = true;
   ++rebuilds;
@@ -689,6 +713,9 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
   std::size_t worst = wc_wall.size();
   std::size_t bad = np;
   double vmax2 = 0.0;
+  if (finish_begin.size() != static_cast<std::size_t>(std::max(1, threads())) + 1 ||
+      finish_begin.back() != np)
+    cut_finish_ranges();
 #pragma omp parallel num_threads(threads()) reduction(max : vmax2)
   {
     std::size_t my_worst = wc_wall.size();
@@ -741,15 +768,11 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
         if (!(is_finite(v[p]) && is_finite(w[p]) && is_finite(x[p])) && p < my_bad) my_bad = p;
       }
     };
-    // Each thread finishes the owned particles of its block (the data its pair loop just
-    // wrote) and an equal share of the boundary particles, wherever they lie.
+    // Each thread finishes one range of slots (finish_begin), owned and boundary particles alike.
+    const int parts = static_cast<int>(finish_begin.size()) - 1;
 #pragma omp for schedule(static, 1) nowait
-    for (int blk = 0; blk < blocks; ++blk) {
-      for (std::size_t p = slot_begin[blk]; p < slot_begin[blk + 1]; ++p)
-        if (owner[p] >= 0) finish(p);
-      const std::size_t nb = boundary.size();
-      for (std::size_t q = nb * blk / blocks; q < nb * (blk + 1) / blocks; ++q) finish(boundary[q]);
-    }
+    for (int part = 0; part < parts; ++part)
+      for (std::size_t p = finish_begin[part]; p < finish_begin[part + 1]; ++p) finish(p);
 #pragma omp critical
     {
       worst = std::min(worst, my_worst);

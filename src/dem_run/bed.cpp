@@ -312,14 +312,21 @@ Bed import_bed_text(const Scene& scene, const std::string& path) {
   Bed bed;
   bed.origin = "imported from " + path;
   for (const auto& g : io::read_bed_text(path)) {
-    if (g.x - g.radius < -1e-9 || g.y - g.radius < -1e-9 || g.x + g.radius > scene.box_x + 1e-9 ||
-        g.y + g.radius > scene.box_y + 1e-9) {
+    // A settled bed from a soft-contact engine presses its outer grains into the walls and the
+    // floor by a small elastic overlap (1e-8 m in ../shared/data/s1-bed.txt): accept up to 1 % of
+    // the radius, which the contact law resolves; a grain further out is not inside the box.
+    const double slack = 0.01 * g.radius;
+    if (!(g.radius > 0.0) || g.x - g.radius < -slack || g.y - g.radius < -slack ||
+        g.z - g.radius < -slack || g.x + g.radius > scene.box_x + slack ||
+        g.y + g.radius > scene.box_y + slack) {
       std::ostringstream v;
       v << "(" << g.x << ", " << g.y << ", " << g.z << ") radius " << g.radius;
       throw io::InputError(path, "grain", v.str(),
                            "expected grains inside the scene's container [0, " +
                                std::to_string(scene.box_x) + "] x [0, " +
-                               std::to_string(scene.box_y) + "] m");
+                               std::to_string(scene.box_y) +
+                               "] m above the floor z = 0 (overlapping a wall by at most 1% of "
+                               "the radius)");
     }
     bed.grains.push_back({{g.x, g.y, g.z}, {}, {}, g.radius, scene.bed_material, true});
   }

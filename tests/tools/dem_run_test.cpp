@@ -163,6 +163,34 @@ TEST_F(DemRun, ABedWhoseSpringsDoNotBelongToItsGrainsIsRejectedWithTheFileAndKey
   }
 }
 
+// A bed settled by a soft-contact engine presses its outer grains into the walls by a small
+// elastic overlap (2e-5 of the radius in ../shared/data/s1-bed.txt); such a bed imports, while a
+// grain half outside the box is refused with the file, the key and the value.
+TEST_F(DemRun, ATextBedImportsWithGrainsPressedIntoTheWallsButNotWithGrainsOutside) {
+  auto write = [&](const char* name, double x) {
+    const auto file = dir_ / name;
+    std::ofstream out(file);
+    out.precision(17);
+    out << x << " 0.02 0.002 0.002\n"     // against the wall x = 0 (x = r) or beyond it
+        << "0.02 0.02 0.0019999 0.002\n"  // pressed 1e-7 m into the floor
+        << "0.02 0.038 0.002 0.002\n";    // against the wall y = 0.04
+    return file;
+  };
+  const auto pressed = write("pressed.txt", 0.002 - 2e-8);
+  auto r = run_tool(quoted(tool) + " small -q --prepare-only --bed " + quoted(pressed) + " -o " +
+                    quoted(dir_ / "ok"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("bed: 3 grains (imported from"), std::string::npos) << r.out;
+  const auto outside = write("outside.txt", 0.001);
+  r = run_tool(quoted(tool) + " small -q --prepare-only --bed " + quoted(outside) + " -o " +
+               quoted(dir_ / "bad"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("outside.txt: grain = (0.001, 0.02, 0.002) radius 0.002"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("inside the scene's container"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("bed: 3 grains"), std::string::npos) << r.out;
+}
+
 TEST_F(DemRun, ExplicitParticlesReproduceAHertzCollision) {
   const auto scene = dir_ / "pair.toml";
   std::ofstream(scene) << R"([materials.glass]
