@@ -50,6 +50,23 @@ struct History {
   double normal = 0.0, overlap = 0.0;
 };
 
+// Cuts slots [0, cost.size()) into `parts` contiguous ranges of about equal total cost; returns
+// the parts + 1 range starts (the last is cost.size()).
+std::vector<std::size_t> cut_by_cost(const std::vector<double>& cost, int parts) {
+  const std::size_t np = cost.size();
+  double total = 0.0;
+  for (double c : cost) total += c;
+  std::vector<std::size_t> begin(static_cast<std::size_t>(parts) + 1, np);
+  begin[0] = 0;
+  double run = 0.0;
+  int b = 1;
+  for (std::size_t p = 0; p < np && b < parts; ++p) {
+    run += cost[p];
+    if (run >= total * b / parts) begin[static_cast<std::size_t>(b++)] = p + 1;
+  }
+  return begin;
+}
+
 }  // namespace
 
 struct Engine::State {
@@ -108,16 +125,7 @@ struct Engine::State {
     for (std::size_t p = 0; p < np; ++p)
       cost[p] = 1.0 + 4.0 * (wc_start[p + 1] - wc_start[p]) +
                 (owner[p] < 0 ? 0.5 * (inc_start[p + 1] - inc_start[p]) : 0.0);
-    double total = 0.0;
-    for (double c : cost) total += c;
-    finish_begin.assign(static_cast<std::size_t>(parts) + 1, np);
-    finish_begin[0] = 0;
-    double run = 0.0;
-    int b = 1;
-    for (std::size_t p = 0; p < np && b < parts; ++p) {
-      run += cost[p];
-      if (run >= total * b / parts) finish_begin[static_cast<std::size_t>(b++)] = p + 1;
-    }
+    finish_begin = cut_by_cost(cost, parts);
   }
   std::vector<int> owner;
   std::vector<std::vector<std::uint32_t>> block_owned;
@@ -479,16 +487,7 @@ void Engine::State::rebuild() {
     } else {
       for (std::size_t k = 0; k < P; ++k) density[pi[k]] += poverlap[k] > 0.0 ? 12.0 : 1.0;
     }
-    double total = 0.0;
-    for (double d : density) total += d;
-    slot_begin.assign(static_cast<std::size_t>(blocks) + 1, np);
-    slot_begin[0] = 0;
-    double run = 0.0;
-    int b = 1;
-    for (std::size_t p = 0; p < np && b < blocks; ++p) {
-      run += density[p];
-      if (run >= total * b / blocks) slot_begin[b++] = p + 1;
-    }
+    slot_begin = cut_by_cost(density, blocks);
     block_begin.assign(static_cast<std::size_t>(blocks) + 1, P);
     for (int c = 0; c < blocks; ++c)
       block_begin[c] = static_cast<std::size_t>(
