@@ -112,7 +112,6 @@ struct Engine::State {
   std::vector<std::size_t> block_begin;
   std::vector<std::size_t> slot_begin;  // particle ranges that follow the blocks (same threads
                                         // touch the same particles in every phase)
-  std::vector<std::uint32_t> boundary;  // particles with pairs in more than one block
   // Particle ranges of the finishing pass, one per thread, cut by its own cost (wall contacts
   // and the record sums of boundary particles) rather than the pair blocks' cost: a bed's floor
   // layer lies in the first slots, so following the blocks gave one thread every floor contact.
@@ -500,14 +499,10 @@ void Engine::State::rebuild() {
     for (std::size_t k = block_begin[b]; k < block_begin[b + 1]; ++k)
       for (std::uint32_t p : {pi[k], pj[k]}) owner[p] = owner[p] == -2 || owner[p] == b ? b : -1;
   block_owned.assign(static_cast<std::size_t>(blocks), {});
-  boundary.clear();
   for (std::size_t p = 0; p < np; ++p) {
     if (owner[p] == -2)
       owner[p] = static_cast<int>(p * blocks / np);  // isolated: any block zeroes it
-    if (owner[p] >= 0)
-      block_owned[owner[p]].push_back(static_cast<std::uint32_t>(p));
-    else
-      boundary.push_back(static_cast<std::uint32_t>(p));
+    if (owner[p] >= 0) block_owned[owner[p]].push_back(static_cast<std::uint32_t>(p));
   }
 
   // 7. Wall candidates: only particles within reach of a wall pay for wall checks.
@@ -535,7 +530,7 @@ void Engine::State::rebuild() {
     }
     wc_start[p + 1] = static_cast<std::uint32_t>(wc_wall.size());
   }
-  cut_finish_ranges();
+  finish_begin.clear();  // recut by the next finishing pass
   travel = 0.0;
   chunks_dirty = true;
   ++rebuilds;
@@ -712,8 +707,8 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
   std::size_t worst = wc_wall.size();
   std::size_t bad = np;
   double vmax2 = 0.0;
-  if (finish_begin.size() != static_cast<std::size_t>(std::max(1, threads())) + 1 ||
-      finish_begin.back() != np)
+  // Cut after every rebuild (which clears them), a load, or a change of thread count.
+  if (finish_begin.size() != static_cast<std::size_t>(std::max(1, threads())) + 1)
     cut_finish_ranges();
 #pragma omp parallel num_threads(threads()) reduction(max : vmax2)
   {
@@ -982,7 +977,7 @@ void Engine::save(std::ostream& out) const {
   w.vec(s.pi), w.vec(s.pj), w.vec(s.pc), w.vec(s.pshear), w.vec(s.poverlap), w.vec(s.pnormal);
   w.vec(s.pforce), w.vec(s.pcross), w.vec(s.inc_start), w.vec(s.inc);
   w.pod(s.blocks), w.vec(s.block_seconds), w.vec(s.block_begin), w.vec(s.slot_begin),
-      w.vec(s.boundary), w.vec(s.owner);
+      w.vec(std::vector<std::uint32_t>{}), w.vec(s.owner);  // (once the boundary list: empty)
   w.pod(static_cast<std::uint64_t>(s.block_owned.size()));
   for (const auto& b : s.block_owned) w.vec(b);
   w.vec(s.wc_start), w.vec(s.wc_wall), w.vec(s.wc_c), w.vec(s.wc_shear), w.vec(s.wc_force),
@@ -1029,8 +1024,8 @@ Engine Engine::load(std::istream& in) {
   r.vec(s.pi), r.vec(s.pj), r.vec(s.pc), r.vec(s.pshear), r.vec(s.poverlap), r.vec(s.pnormal);
   r.vec(s.pforce), r.vec(s.pcross), r.vec(s.inc_start), r.vec(s.inc);
   s.blocks = r.pod<int>();
-  r.vec(s.block_seconds), r.vec(s.block_begin), r.vec(s.slot_begin), r.vec(s.boundary),
-      r.vec(s.owner);
+  std::vector<std::uint32_t> unused;  // the boundary list of older checkpoints
+  r.vec(s.block_seconds), r.vec(s.block_begin), r.vec(s.slot_begin), r.vec(unused), r.vec(s.owner);
   s.block_owned.resize(static_cast<std::size_t>(r.pod<std::uint64_t>()));
   for (auto& b : s.block_owned) r.vec(b);
   r.vec(s.wc_start), r.vec(s.wc_wall), r.vec(s.wc_c), r.vec(s.wc_shear), r.vec(s.wc_force),

@@ -316,9 +316,8 @@ Bed import_bed_text(const Scene& scene, const std::string& path) {
     // floor by a small elastic overlap (1e-8 m in ../shared/data/s1-bed.txt): accept up to 1 % of
     // the radius, which the contact law resolves; a grain further out is not inside the box.
     const double slack = 0.01 * g.radius;
-    if (!(g.radius > 0.0) || g.x - g.radius < -slack || g.y - g.radius < -slack ||
-        g.z - g.radius < -slack || g.x + g.radius > scene.box_x + slack ||
-        g.y + g.radius > scene.box_y + slack) {
+    if (g.x - g.radius < -slack || g.y - g.radius < -slack || g.z - g.radius < -slack ||
+        g.x + g.radius > scene.box_x + slack || g.y + g.radius > scene.box_y + slack) {
       std::ostringstream v;
       v << "(" << g.x << ", " << g.y << ", " << g.z << ") radius " << g.radius;
       throw io::InputError(path, "grain", v.str(),
@@ -468,10 +467,11 @@ Bed read_bed(const std::string& path) {
           throw io::InputError(path, "springs/grain", std::to_string(a[k]),
                                "expected (record " + std::to_string(k) + ") a grain index in [0, " +
                                    std::to_string(rows) + ")");
-        if (partner[k] >= static_cast<std::int64_t>(rows) || partner[k] < -5)
+        if (partner[k] >= static_cast<std::int64_t>(rows) || partner[k] < -kContainerWalls)
           throw io::InputError(path, "springs/partner", std::to_string(partner[k]),
                                "expected (record " + std::to_string(k) + ") a grain index in [0, " +
-                                   std::to_string(rows) + ") or a wall, -1 to -5");
+                                   std::to_string(rows) + ") or a wall, -1 to -" +
+                                   std::to_string(kContainerWalls));
         if (partner[k] >= 0) {  // a spring belongs to a touching pair (10 % slack)
           const auto i = static_cast<std::size_t>(a[k]), j = static_cast<std::size_t>(partner[k]);
           const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],

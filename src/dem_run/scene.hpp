@@ -10,6 +10,8 @@
 
 namespace gi::dem_run {
 
+inline constexpr int kContainerWalls = 5;
+
 struct BedSpec {
   std::string material;
   double diameter_min = 0.0, diameter_max = 0.0;  // m, uniform distribution of diameters
@@ -76,6 +78,8 @@ struct Scene {
   std::vector<ExplicitParticle> particles;  // a scene of explicit particles has no bed
 
   bool explicit_particles() const { return !particles.empty(); }
+  // The container: floor, x = 0, x = box_x, y = 0, y = box_y (kContainerWalls, in this order;
+  // none for explicit particles without a box).
   std::vector<dem::Wall> walls() const;
   dem::MaterialTable material_table() const;
   // The engine settings of a run of this scene (time step, steps per contact, threads, sleeping,
