@@ -55,7 +55,40 @@ def speed_of(path):
     return float(m.group(1).replace("p", ".")) if m else math.nan
 
 
-def load_impacts(folder):
+def load_reference_trace(path):
+    """An impact from a committed block-mean trace (write_reference's CSV): the runs of earlier
+    sessions, whose HDF5 files are gone, still enter the figures, the fits and the summary."""
+    meta, header = {}, 0
+    with open(path) as fh:
+        for line in fh:
+            if not line.startswith("#"):
+                break
+            header += 1
+            key, _, value = line[1:].partition("=")
+            meta[key.strip()] = value.strip()
+    data = np.genfromtxt(path, delimiter=",", names=True, skip_header=header)
+    number = lambda key, default=math.nan: float(meta.get(key, default))  # noqa: E731
+    item = {"path": path, "v0": number("v0"), "mass": number("mass"),
+            "diameter": number("diameter"), "g": number("g", 9.81), "depth": number("depth"),
+            "t_stop": number("t_stop"), "ended": meta.get("ended", "unknown"),
+            "wall": number("wall_seconds"), "scene": "", "from_reference": True,
+            "snapshots": []}
+    for key in ("t", "z", "v", "F", "F_avg"):
+        item[key] = np.atleast_1d(data[key])
+    chains = path[:-len(".csv")] + "-chains.csv"
+    if os.path.exists(chains):
+        with open(chains) as fh:
+            body = [line for line in fh if line[:1].isdigit() or line[:1] in "-."]
+        rows = np.atleast_2d(np.loadtxt(body, delimiter=",")).reshape(-1, 8)
+        for time in np.unique(rows[:, 0]):
+            r = rows[rows[:, 0] == time]
+            item["snapshots"].append({"time": float(time), "a": r[:, 1:4], "b": r[:, 4:7],
+                                      "fn": r[:, 7]})
+    return item
+
+
+def load_impacts(folder, reference=None, label=None):
+    """The impacts in folder (HDF5), then those of reference/traces/LABEL-v*.csv not in it."""
     out = []
     for path in sorted(glob.glob(os.path.join(folder, "impact-v*.h5")), key=speed_of):
         if "-lammps" in path:
@@ -94,7 +127,15 @@ def load_impacts(folder):
                         }
                     )
         out.append(item)
-    return out
+    have = {i["v0"] for i in out}
+    if reference and label:
+        for path in glob.glob(os.path.join(reference, "traces", f"{label}-v*.csv")):
+            if path.endswith("-chains.csv"):
+                continue
+            item = load_reference_trace(path)
+            if item["v0"] not in have:
+                out.append(item)
+    return sorted(out, key=lambda i: i["v0"])
 
 
 def grain_material(scene_text):
@@ -137,21 +178,37 @@ def save(fig, out, name):
     return os.path.join("figures", name)
 
 
-def fig1_bed(bed_path, out, summary, lines):
+def fig1_bed(bed_path, out, summary, lines, reference=None):
     lines.append("## Fig. 1: the bed\n")
-    if not os.path.exists(bed_path):
+    kept = None  # the committed summary's bed, when this results folder has none
+    if not os.path.exists(bed_path) and reference:
+        try:
+            with open(os.path.join(reference, "summary.json")) as fh:
+                kept = json.load(fh).get("bed")
+        except (OSError, ValueError):
+            kept = None
+        if kept and "coordination_histogram" not in kept:
+            kept = None
+    if kept:
+        hist = np.asarray(kept["coordination_histogram"], dtype=float)
+        packing, packing_err = kept["packing_fraction"], kept.get("packing_fraction_error", 0.0)
+        mean, height, grains = kept["coordination_mean"], kept["height"], kept["grains"]
+        settle, scene = kept.get("settle_time", math.nan), ""
+        note = kept.get("note", "")
+    elif not os.path.exists(bed_path):
         lines.append("*(no bed yet: run `scripts/reproduce-paper --parts bed`)*\n")
         return None
-    with h5py.File(bed_path, "r") as f:
-        hist = f["coordination_histogram"][:].astype(float)
-        packing = float(attr(f, "packing_fraction"))
-        packing_err = float(attr(f, "packing_fraction_error", 0.0))
-        mean = float(attr(f, "coordination_mean"))
-        height = float(attr(f, "height"))
-        grains = int(attr(f, "grains"))
-        settle = float(attr(f, "settle_time", math.nan))
-        note = attr(f, "softening_note", "")
-        scene = attr(f, "scene", "")
+    else:
+        with h5py.File(bed_path, "r") as f:
+            hist = f["coordination_histogram"][:].astype(float)
+            packing = float(attr(f, "packing_fraction"))
+            packing_err = float(attr(f, "packing_fraction_error", 0.0))
+            mean = float(attr(f, "coordination_mean"))
+            height = float(attr(f, "height"))
+            grains = int(attr(f, "grains"))
+            settle = float(attr(f, "settle_time", math.nan))
+            note = attr(f, "softening_note", "")
+            scene = attr(f, "scene", "")
     n = np.arange(len(hist))
     p = hist / hist.sum()
     sd = math.sqrt(float((p * (n - mean) ** 2).sum()))
@@ -171,7 +228,8 @@ def fig1_bed(bed_path, out, summary, lines):
             abs(rel(mean, PAPER["coordination_mean"])) <= 0.05)
     summary["bed"] = {"grains": grains, "height": height, "packing_fraction": packing,
                       "packing_fraction_error": packing_err, "coordination_mean": mean,
-                      "coordination_sd": sd, "settle_time": settle}
+                      "coordination_sd": sd, "settle_time": settle,
+                      "coordination_histogram": [int(c) for c in hist], "note": note}
     lines += [
         f"![coordination]({figure})\n",
         "| quantity | this bed | paper | difference |",
@@ -183,7 +241,9 @@ def fig1_bed(bed_path, out, summary, lines):
         f"| mean coordination | {mean:.2f} (sd {sd:.2f}) | ≈ 4.6, Gaussian | "
         f"{rel(mean, PAPER['coordination_mean']):+.1%} |",
         "",
-        f"Deposition: {note or 'see the bed file'}; simulated settling time {settle:.3f} s.\n",
+        f"Deposition: {note or 'see the bed file'}; simulated settling time {settle:.3f} s"
+        + (" (from the committed summary: the bed file is not in this results folder)" if kept
+           else "") + ".\n",
     ]
     return scene
 
@@ -220,7 +280,8 @@ def fig2_dynamics(d10, d5, out, summary, lines):
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
             f"{spread:.1%}); at 1 m/s "
             + (f"{d10[0]['t_stop'] * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
-    ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5 if i["ended"] != "rest"]
+    ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5
+             if i["ended"] not in ("rest", "unknown")]
     if ended:
         lines.append("Impacts that reached t_max before rest: " + ", ".join(ended) + ".\n")
     five = [i for i in d10 if i["v0"] == 5.0] or d10[len(d10) // 2:len(d10) // 2 + 1]
@@ -455,8 +516,9 @@ def main():
               "toolkit by `scripts/reproduce-paper`"
               + (" on the small test scene (not the paper's bed: the pipeline, not the physics)"
                  if a.scale != "paper" else "") + ".\n"]
-    scene = fig1_bed(os.path.join(out, "bed", "bed.h5"), out, summary, lines)
-    d10, d5 = load_impacts(os.path.join(out, "D10")), load_impacts(os.path.join(out, "D5"))
+    scene = fig1_bed(os.path.join(out, "bed", "bed.h5"), out, summary, lines, a.reference)
+    d10 = load_impacts(os.path.join(out, "D10"), a.reference, "D10")
+    d5 = load_impacts(os.path.join(out, "D5"), a.reference, "D5")
     rho_g, mu = grain_material(scene or (d10 or d5 or [{"scene": ""}])[0]["scene"])
     fig2_dynamics(d10, d5, out, summary, lines)
     fig3_scaling(d10, d5, rho_g, mu, out, summary, lines)
@@ -476,10 +538,11 @@ def main():
                      "v² coefficients.)\n")
         lines[2:2] = table
     summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
-    timings = os.path.join(out, "timings.csv")
-    if os.path.exists(timings):
-        with open(timings) as fh:
-            rows = list(csv.DictReader(fh))
+    sources = [os.path.join(out, "timings.csv")]
+    if a.reference:  # earlier sessions' parts first
+        sources.insert(0, os.path.join(a.reference, "timings.csv"))
+    rows = timing_rows(sources)
+    if rows:
         lines += ["## How long each part took (wall time on this machine)\n",
                   "| part | item | seconds | finished |", "| --- | --- | --- | --- |"]
         lines += [f"| {r['part']} | {r['item']} | {r['seconds']} | {r['finished']} |" for r in rows]
@@ -496,19 +559,42 @@ def main():
         write_reference(a.reference, out, d10, d5)
 
 
+def timing_rows(paths):
+    """The rows of the timings files, in order, each once."""
+    rows = []
+    for path in paths:
+        if os.path.exists(path):
+            with open(path) as fh:
+                rows += [r for r in csv.DictReader(fh) if r not in rows]
+    return rows
+
+
+def merge_timings(ref_path, out_path):
+    """The committed timings keep the rows of earlier sessions; this run's are appended."""
+    rows = timing_rows([ref_path, out_path])
+    with open(ref_path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["part", "item", "seconds", "finished"],
+                           lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+
+
 def write_reference(ref, out, d10, d5):
     """summary.json, report.md, figures and 400-block traces: a few hundred kB in all."""
     import shutil
 
     os.makedirs(os.path.join(ref, "figures"), exist_ok=True)
     os.makedirs(os.path.join(ref, "traces"), exist_ok=True)
-    for name in ("summary.json", "report.md", "timings.csv"):
+    for name in ("summary.json", "report.md"):
         if os.path.exists(os.path.join(out, name)):
             shutil.copy(os.path.join(out, name), os.path.join(ref, name))
+    merge_timings(os.path.join(ref, "timings.csv"), os.path.join(out, "timings.csv"))
     for path in glob.glob(os.path.join(out, "figures", "*.png")):
         shutil.copy(path, os.path.join(ref, "figures"))
     for label, group in (("D10", d10), ("D5", d5)):
         for i in group:
+            if i.get("from_reference"):
+                continue  # already there, from an earlier session
             # Means over 400 consecutive blocks of samples, each row with its duration, so that
             # the impulse Σ F duration is the trace's own ∫ F dt (the tests check it against
             # m (v0 - v) + m g t, Newton's law for the projectile).
@@ -520,12 +606,22 @@ def write_reference(ref, out, d10, d5):
                 fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
                          f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
                          f"# t_stop={i['t_stop']!r}\n# sample_interval={dt!r}\n"
+                         f"# ended={i['ended']}\n# wall_seconds={i['wall']!r}\n"
                          f"# source={os.path.basename(i['path'])}, block means of {n} samples\n")
                 fh.write("t,z,v,F,F_avg,duration\n")
                 for a, b in zip(edges[:-1], edges[1:]):
                     cells = [float(np.mean(i[key][a:b])) for key in ("t", "z", "v", "F", "F_avg")]
                     cells.append((b - a) * dt)
                     fh.write(",".join(repr(c) for c in cells) + "\n")
+            if i["snapshots"]:  # the force chains (contacts in the slab), 6 digits
+                with open(os.path.join(ref, "traces", f"{label}-v{v0}-chains.csv"), "w") as fh:
+                    fh.write(f"# force chains of {os.path.basename(i['path'])}: the contacts in "
+                             "the slab through the impact axis at each snapshot time\n")
+                    fh.write("time,ax,ay,az,bx,by,bz,normal_force\n")
+                    for snap in i["snapshots"]:
+                        for a, b, fn in zip(snap["a"], snap["b"], snap["fn"]):
+                            cells = [snap["time"], *a, *b, fn]
+                            fh.write(",".join(f"{c:.6g}" for c in cells) + "\n")
     print(f"paper_report: reference copy in {ref}")
 
 

@@ -31,9 +31,26 @@ assert 0.5 < b["packing_fraction"] < 0.66 and 3 < b["coordination_mean"] < 7, b
 for k, v in s["force_coefficients"].items():
     assert math.isfinite(v), (k, v)
 PY
-[ "$(ls "$out/ref/traces" | wc -l)" = 7 ] || fail "reference traces"
+[ "$(ls "$out/ref/traces" | grep -vc -- -chains)" = 7 ] || fail "reference traces"
+[ -s "$out/ref/traces/D10-v2-chains.csv" ] || fail "no force chains in the reference copy"
 # Resume: nothing left to do but the report.
 "$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" >"$out/log2" 2>&1
 [ "$(grep -c 'done (' "$out/log2")" = 7 ] || { cat "$out/log2"; fail "the second run did not skip the 7 impacts"; }
 grep -q "is up to date" "$out/log2" || fail "the second run refitted unchanged traces"
+# A later session: a new results folder, no bed, only the committed copy. Nothing is rerun; the
+# fits, the report (every figure, the force chains included) and the summary use the copy.
+"$root/scripts/reproduce-paper" --scale small --no-build --out "$out/later" --reference "$out/ref" \
+  --parts D10,D5,fit,predict,report >"$out/log3" 2>&1 || { cat "$out/log3"; fail "the later run failed"; }
+[ "$(grep -c 'done in an earlier run' "$out/log3")" = 7 ] || { cat "$out/log3"; fail "the later run did not reuse the 7 traces"; }
+grep -q "on the 4 D10 traces" "$out/log3" || fail "the later run did not fit the 4 committed D10 traces"
+for fig in fig1-coordination fig2-dynamics fig5-force-chains predict-D10; do
+  [ -s "$out/later/figures/$fig.png" ] || fail "later run: missing figure $fig.png"
+done
+/usr/bin/python3 - "$out/r/summary.json" "$out/later/summary.json" <<'PY' || fail "later summary"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert [(i["D"], i["v0"], i["depth"]) for i in a["impacts"]] == \
+    [(i["D"], i["v0"], i["depth"]) for i in b["impacts"]], (a["impacts"], b["impacts"])
+assert b["bed"]["grains"] == a["bed"]["grains"]
+PY
 echo "reproduce-paper small: ok"
