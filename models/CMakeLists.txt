@@ -13,6 +13,7 @@ add_library(gi_models
   poncelet_model.cpp
   depth_space_solver.cpp
   cvode_integrator.cpp
+  cvode_vector2.cpp
   closed_forms.cpp
   uehara_law.cpp
 )

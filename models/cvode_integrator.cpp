@@ -1,5 +1,7 @@
 #include "models/cvode_integrator.hpp"
 
+#include "models/cvode_vector2.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -112,12 +114,11 @@ struct CvodeIntegrator::Impl {
   explicit Impl(const CvodeOptions& o) {
     try {
       check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-      y = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
-      abs_tol = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
-      dky = check_ptr(N_VNew_Serial(2, ctx), "N_VNew_Serial");
-      // Fused vector kernels: CVODE's linear combinations in one pass (about a quarter
-      // less time per step at N = 2, where overhead, not arithmetic, dominates).
-      check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+      // Two-element vectors with straight-line operations (cvode_vector2.hpp): at N = 2
+      // CVODE's time is vector-kernel overhead, not arithmetic. CVODE clones y for its own.
+      y = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
+      abs_tol = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
+      dky = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
       N_VConst(0.0, y);
       const int lmm = o.method == CvodeMethod::adams ? CV_ADAMS : CV_BDF;
       mem = check_ptr(CVodeCreate(lmm, ctx), "CVodeCreate");
@@ -273,8 +274,8 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
     result.steps = steps_before_call + steps;
     if (result.steps > options_.max_steps)
       throw std::runtime_error(
-          "CVode: more than " + std::to_string(options_.max_steps) + " steps before t = " +
-          std::to_string(t) + " s" +
+          "CVode: more than " + std::to_string(options_.max_steps) +
+          " steps before t = " + std::to_string(t) + " s" +
           (options_.method == CvodeMethod::adams
                ? " (the motion is stiff there, e.g. a long fall at terminal speed: use the BDF "
                  "method, or the exact depth-space path)"
