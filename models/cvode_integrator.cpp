@@ -49,8 +49,12 @@ int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
     const double* s = N_VGetArrayPointer(y);
     double* out = N_VGetArrayPointer(ydot);
     const double z = s[0], v = s[1];
+    const PonceletModel& m = *d->model;
     out[0] = v;
-    out[1] = d->model->gravity - d->model->drag_force(z, v, d->region) / d->model->mass;
+    // h v² rather than h v|v|: the same while v >= 0, which is all the solution ever uses (the
+    // v = 0 root ends it), but smooth across v = 0, so the step that brackets the stop sees no
+    // kink in the second derivative (fewer failed error tests and steps there).
+    out[1] = m.gravity - (m.f->force(z) + m.h->coefficient(d->region) * v * v) / m.mass;
     return std::isfinite(out[1]) ? 0 : 1;  // recoverable: CVODE retries a smaller step
   } catch (...) {
     d->error = std::current_exception();
@@ -67,7 +71,7 @@ int jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vecto
     SM_ELEMENT_D(J, 0, 0) = 0.0;
     SM_ELEMENT_D(J, 0, 1) = 1.0;
     SM_ELEMENT_D(J, 1, 0) = -m.f->force_slope(s[0]) / m.mass;
-    SM_ELEMENT_D(J, 1, 1) = -2.0 * m.h->coefficient(d->region) * std::abs(s[1]) / m.mass;
+    SM_ELEMENT_D(J, 1, 1) = -2.0 * m.h->coefficient(d->region) * s[1] / m.mass;  // of h v²
     return 0;
   } catch (...) {
     d->error = std::current_exception();
