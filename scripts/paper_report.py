@@ -6,7 +6,7 @@ statements (Tiwari, Krishna Mohan & Sen, PRE 90, 062202, 2014), a summary of the
     paper_report.py OUT [--scale paper|small] [--reference DIR]
 
 With --reference, the results that matter are also copied, small, to DIR (for data/reference/):
-summary.json, report.md, the figures, and each impact's trace as means over 400 blocks of samples
+summary.json, report.md, the figures, and each impact's trace as means over --blocks (400) blocks of samples
 (CSV t,z,v,F,F_avg,duration with '# key=value' metadata lines; poncelet_fit reads them).
 
 OUT holds bed/bed.h5, D10/impact-v*.h5, D5/impact-v*.h5, fit/*.json, fit/*-predicted.csv and
@@ -79,11 +79,11 @@ def load_reference_trace(path):
     if os.path.exists(chains):
         with open(chains) as fh:
             body = [line for line in fh if line[:1].isdigit() or line[:1] in "-."]
-        rows = np.atleast_2d(np.loadtxt(body, delimiter=",")).reshape(-1, 8)
+        rows = np.atleast_2d(np.loadtxt(body, delimiter=",")).reshape(-1, 6)
         for time in np.unique(rows[:, 0]):
             r = rows[rows[:, 0] == time]
-            item["snapshots"].append({"time": float(time), "a": r[:, 1:4], "b": r[:, 4:7],
-                                      "fn": r[:, 7]})
+            xz = lambda c: np.stack([r[:, c], np.zeros(len(r)), r[:, c + 1]], axis=1)  # noqa: E731
+            item["snapshots"].append({"time": float(time), "a": xz(1), "b": xz(3), "fn": r[:, 5]})
     return item
 
 
@@ -507,6 +507,8 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--scale", default="paper")
     ap.add_argument("--reference", help="also write the small reference copy here")
+    ap.add_argument("--blocks", type=int, default=400,
+                    help="rows of each reference trace (block means; default 400)")
     a = ap.parse_args()
     out = a.out
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
@@ -556,7 +558,7 @@ def main():
         fh.write("\n".join(lines) + "\n")
     print(f"paper_report: {os.path.join(out, 'report.md')} ({len(d10)} + {len(d5)} impacts)")
     if a.reference:
-        write_reference(a.reference, out, d10, d5)
+        write_reference(a.reference, out, d10, d5, a.blocks)
 
 
 def timing_rows(paths):
@@ -579,8 +581,8 @@ def merge_timings(ref_path, out_path):
         w.writerows(rows)
 
 
-def write_reference(ref, out, d10, d5):
-    """summary.json, report.md, figures and 400-block traces: a few hundred kB in all."""
+def write_reference(ref, out, d10, d5, blocks):
+    """summary.json, report.md, figures and block-mean traces: a few hundred kB per impact at most."""
     import shutil
 
     os.makedirs(os.path.join(ref, "figures"), exist_ok=True)
@@ -595,11 +597,11 @@ def write_reference(ref, out, d10, d5):
         for i in group:
             if i.get("from_reference"):
                 continue  # already there, from an earlier session
-            # Means over 400 consecutive blocks of samples, each row with its duration, so that
+            # Means over `blocks` consecutive blocks of samples, each row with its duration, so that
             # the impulse Σ F duration is the trace's own ∫ F dt (the tests check it against
             # m (v0 - v) + m g t, Newton's law for the projectile).
             n = len(i["t"])
-            edges = np.unique(np.linspace(0, n, min(400, n) + 1).round().astype(int))
+            edges = np.unique(np.linspace(0, n, min(blocks, n) + 1).round().astype(int))
             dt = float(i["t"][1] - i["t"][0]) if n > 1 else 0.0
             v0 = f"{i['v0']:g}".replace(".", "p")
             with open(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), "w") as fh:
@@ -613,14 +615,15 @@ def write_reference(ref, out, d10, d5):
                     cells = [float(np.mean(i[key][a:b])) for key in ("t", "z", "v", "F", "F_avg")]
                     cells.append((b - a) * dt)
                     fh.write(",".join(repr(c) for c in cells) + "\n")
-            if i["snapshots"]:  # the force chains (contacts in the slab), 6 digits
+            if i["snapshots"]:  # the force chains (contacts in the slab, x-z plane), 6 digits
                 with open(os.path.join(ref, "traces", f"{label}-v{v0}-chains.csv"), "w") as fh:
                     fh.write(f"# force chains of {os.path.basename(i['path'])}: the contacts in "
-                             "the slab through the impact axis at each snapshot time\n")
-                    fh.write("time,ax,ay,az,bx,by,bz,normal_force\n")
+                             "the slab through the impact axis at each snapshot time (x, z of "
+                             "the two centres, m; normal force, N)\n")
+                    fh.write("time,ax,az,bx,bz,normal_force\n")
                     for snap in i["snapshots"]:
                         for a, b, fn in zip(snap["a"], snap["b"], snap["fn"]):
-                            cells = [snap["time"], *a, *b, fn]
+                            cells = [snap["time"], a[0], a[2], b[0], b[2], fn]
                             fh.write(",".join(f"{c:.6g}" for c in cells) + "\n")
     print(f"paper_report: reference copy in {ref}")
 
