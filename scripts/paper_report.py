@@ -149,6 +149,8 @@ def grain_material(scene_text):
         return 1520.0, 0.45
 
 
+CHAINS_KEPT = 4000  # contacts per snapshot in the committed force chains (the visible ones)
+
 VERDICTS = []  # (the paper's statement, ours, agrees?)
 
 
@@ -617,12 +619,14 @@ def write_reference(ref, out, d10, d5, blocks):
                     fh.write(",".join(repr(c) for c in cells) + "\n")
             if i["snapshots"]:  # the force chains (contacts in the slab, x-z plane), 6 digits
                 with open(os.path.join(ref, "traces", f"{label}-v{v0}-chains.csv"), "w") as fh:
-                    fh.write(f"# force chains of {os.path.basename(i['path'])}: the contacts in "
-                             "the slab through the impact axis at each snapshot time (x, z of "
-                             "the two centres, m; normal force, N)\n")
+                    fh.write(f"# force chains of {os.path.basename(i['path'])}: the "
+                             f"{CHAINS_KEPT} strongest contacts in the slab through the impact "
+                             "axis at each snapshot time (x, z of the two centres, m; normal "
+                             "force, N)\n")
                     fh.write("time,ax,az,bx,bz,normal_force\n")
                     for snap in i["snapshots"]:
-                        for a, b, fn in zip(snap["a"], snap["b"], snap["fn"]):
+                        keep = np.sort(np.argsort(-snap["fn"], kind="stable")[:CHAINS_KEPT])
+                        for a, b, fn in zip(snap["a"][keep], snap["b"][keep], snap["fn"][keep]):
                             cells = [snap["time"], a[0], a[2], b[0], b[2], fn]
                             fh.write(",".join(f"{c:.6g}" for c in cells) + "\n")
     print(f"paper_report: reference copy in {ref}")
