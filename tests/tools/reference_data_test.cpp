@@ -62,7 +62,8 @@ std::vector<std::filesystem::path> reference_traces() {
   std::vector<std::filesystem::path> out;
   if (!std::filesystem::exists(reference)) return out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(reference))
-    if (e.path().extension() == ".csv" && e.path().parent_path().filename() == "traces")
+    if (e.path().extension() == ".csv" && e.path().parent_path().filename() == "traces" &&
+        !e.path().stem().string().ends_with("-chains"))  // the force chains, not a trace
       out.push_back(e.path());
   return out;
 }
