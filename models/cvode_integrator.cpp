@@ -120,9 +120,9 @@ struct CvodeIntegrator::Impl {
       check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
       // Two-element vectors with straight-line operations (cvode_vector2.hpp): at N = 2
       // CVODE's time is vector-kernel overhead, not arithmetic. CVODE clones y for its own.
-      y = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
-      abs_tol = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
-      dky = check_ptr(detail::new_vector2(ctx), "N_VNew_Serial");
+      y = check_ptr(detail::new_vector2(ctx), "new_vector2");
+      abs_tol = check_ptr(detail::new_vector2(ctx), "new_vector2");
+      dky = check_ptr(detail::new_vector2(ctx), "new_vector2");
       N_VConst(0.0, y);
       const int lmm = o.method == CvodeMethod::adams ? CV_ADAMS : CV_BDF;
       mem = check_ptr(CVodeCreate(lmm, ctx), "CVodeCreate");

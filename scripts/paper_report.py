@@ -55,9 +55,9 @@ def speed_of(path):
     return float(m.group(1).replace("p", ".")) if m else math.nan
 
 
-def load_reference_trace(path):
-    """An impact from a committed block-mean trace (write_reference's CSV): the runs of earlier
-    sessions, whose HDF5 files are gone, still enter the figures, the fits and the summary."""
+def read_commented_csv(path):
+    """A CSV as write_reference writes it: '# key=value' (or plain '#') lines, a header, rows.
+    Returns the metadata and the columns by name."""
     meta, header = {}, 0
     with open(path) as fh:
         for line in fh:
@@ -66,7 +66,13 @@ def load_reference_trace(path):
             header += 1
             key, _, value = line[1:].partition("=")
             meta[key.strip()] = value.strip()
-    data = np.genfromtxt(path, delimiter=",", names=True, skip_header=header)
+    return meta, np.genfromtxt(path, delimiter=",", names=True, skip_header=header, ndmin=1)
+
+
+def load_reference_trace(path):
+    """An impact from a committed block-mean trace (write_reference's CSV): the runs of earlier
+    sessions, whose HDF5 files are gone, still enter the figures, the fits and the summary."""
+    meta, data = read_commented_csv(path)
     number = lambda key, default=math.nan: float(meta.get(key, default))  # noqa: E731
     item = {"path": path, "v0": number("v0"), "mass": number("mass"),
             "diameter": number("diameter"), "g": number("g", 9.81), "depth": number("depth"),
@@ -74,16 +80,15 @@ def load_reference_trace(path):
             "wall": number("wall_seconds"), "scene": "", "from_reference": True,
             "snapshots": []}
     for key in ("t", "z", "v", "F", "F_avg"):
-        item[key] = np.atleast_1d(data[key])
+        item[key] = data[key]
     chains = path[:-len(".csv")] + "-chains.csv"
     if os.path.exists(chains):
-        with open(chains) as fh:
-            body = [line for line in fh if line[:1].isdigit() or line[:1] in "-."]
-        rows = np.atleast_2d(np.loadtxt(body, delimiter=",")).reshape(-1, 6)
-        for time in np.unique(rows[:, 0]):
-            r = rows[rows[:, 0] == time]
-            xz = lambda c: np.stack([r[:, c], np.zeros(len(r)), r[:, c + 1]], axis=1)  # noqa: E731
-            item["snapshots"].append({"time": float(time), "a": xz(1), "b": xz(3), "fn": r[:, 5]})
+        _, c = read_commented_csv(chains)
+        for time in np.unique(c["time"]):
+            r = c[c["time"] == time]
+            xz = lambda x, z: np.stack([x, np.zeros(len(x)), z], axis=1)  # noqa: E731
+            item["snapshots"].append({"time": float(time), "a": xz(r["ax"], r["az"]),
+                                      "b": xz(r["bx"], r["bz"]), "fn": r["normal_force"]})
     return item
 
 
