@@ -2,7 +2,9 @@
 // 20 mm glass projectile at 5 m/s): the automatic time step against the paper's 6e-9 s over the
 // first millisecond (where the forces peak), sleeping on and off, the trace sampling interval.
 //
-// Usage: impact_bench [--bed FILE.h5] [--threads N] [--full]   (--full adds the runs to rest)
+// Usage: impact_bench [--bed FILE.h5] [--threads N] [--full [--cases LIST]]
+//   --full adds the runs to rest; --cases picks some of them (comma-separated, in this order:
+//   ref, auto, double, sleep, adaptive; default all), the errors being against the first run.
 #include <fmt/core.h>
 
 #include <chrono>
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   std::string bed_file = "build/bench-cache/s1-bed.h5";
   int threads = 2;
   bool full = false;
+  std::string picked = "ref,auto,double,sleep,adaptive";
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--bed") && a + 1 < argc)
       bed_file = argv[++a];
@@ -42,6 +45,8 @@ int main(int argc, char** argv) {
       threads = std::stoi(argv[++a]);
     else if (!std::strcmp(argv[a], "--full"))
       full = true;
+    else if (!std::strcmp(argv[a], "--cases") && a + 1 < argc)
+      picked = "," + std::string(argv[++a]) + ",";
   }
   Scene scene = load_scene("s1");
   Bed bed;
@@ -62,40 +67,48 @@ int main(int argc, char** argv) {
         bed.stats.packing_fraction, bed.stats.coordination_mean);
   }
 
-  // 1. The time step over the first millisecond (sleeping off): 6e-9 s is the reference.
-  fmt::print(
-      "### Time step over the first millisecond after impact (5 m/s, sleeping off, {} threads)\n\n",
-      threads);
-  fmt::print(
-      "| dt (s) | steps | wall (s) | z(1 ms) (mm) | error in z | v(1 ms) (m/s) | error in v | peak "
-      "F_avg (N) | "
-      "error in peak |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  Scene first = scene;
-  first.run.t_max = 1e-3;
-  first.sleep.enabled = false;
+  const bool all = picked == "ref,auto,double,sleep,adaptive";
   const double auto_dt = gi::dem::Engine::automatic_time_step(
-      first.material_table(), first.walls(),
+      scene.material_table(), scene.walls(),
       {{{}, {}, {}, 0.5 * 3.2e-3, 0}, {{}, {}, {}, 0.5 * 4.8e-3, 0}, {{}, {}, {}, 0.01, 0}}, 5.0,
       50.0);
-  ImpactResult ref;
-  for (double dt : {6e-9, 0.5 * auto_dt, auto_dt, 2.0 * auto_dt}) {
-    first.run.dt = dt;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ImpactResult r = run_impact(first, bed.grains, bed.springs, 5.0, threads, {});
-    const double wall = seconds_since(t0);
-    if (dt == 6e-9) ref = r;
-    const double z = r.z.back(), v = r.v.back(), p = peak(r.F_avg);
-    fmt::print("| {:.3g}{} | {} | {:.1f} | {:.5f} | {:.1e} | {:.5f} | {:.1e} | {:.4g} | {:.1e} |\n",
-               dt,
-               dt == auto_dt         ? " (auto, 50 steps per contact)"
-               : dt == 2.0 * auto_dt ? " (25 steps per contact)"
-                                     : "",
-               r.steps, wall, 1e3 * z, std::abs(z / ref.z.back() - 1.0), v,
-               std::abs(v / ref.v.back() - 1.0), p, std::abs(p / peak(ref.F_avg) - 1.0));
-    std::fflush(stdout);
+  // 1. The time step over the first millisecond (sleeping off): 6e-9 s is the reference.
+  if (all) {
+    fmt::print(
+        "### Time step over the first millisecond after impact (5 m/s, sleeping off, {} "
+        "threads)\n\n",
+        threads);
+    fmt::print(
+        "| dt (s) | steps | wall (s) | z(1 ms) (mm) | error in z | v(1 ms) (m/s) | error in v | "
+        "peak "
+        "F_avg (N) | "
+        "error in peak |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    Scene first = scene;
+    first.run.t_max = 1e-3;
+    first.sleep.enabled = false;
+    ImpactResult ref;
+    for (double dt : {6e-9, 0.5 * auto_dt, auto_dt, 2.0 * auto_dt, 0.0}) {
+      first.run.dt = dt;
+      first.run.adaptive_dt = dt == 0.0;  // the adaptive step (its mean is printed)
+      const auto t0 = std::chrono::steady_clock::now();
+      const ImpactResult r = run_impact(first, bed.grains, bed.springs, 5.0, threads, {});
+      const double wall = seconds_since(t0);
+      if (dt == 6e-9) ref = r;
+      const double z = r.z.back(), v = r.v.back(), p = peak(r.F_avg);
+      fmt::print(
+          "| {:.3g}{} | {} | {:.1f} | {:.5f} | {:.1e} | {:.5f} | {:.1e} | {:.4g} | {:.1e} |\n",
+          r.dt,
+          dt == auto_dt         ? " (auto, 50 steps per contact)"
+          : dt == 2.0 * auto_dt ? " (25 steps per contact)"
+          : dt == 0.0           ? " (adaptive, mean step)"
+                                : "",
+          r.steps, wall, 1e3 * z, std::abs(z / ref.z.back() - 1.0), v,
+          std::abs(v / ref.v.back() - 1.0), p, std::abs(p / peak(ref.F_avg) - 1.0));
+      std::fflush(stdout);
+    }
   }
 
-  if (!full) return 0;
+  if (!full && all) return 0;
   // 2. Whole impacts to rest: sleeping on (the default), off, and off at half the step (reference).
   fmt::print("\n### Whole impact to rest (5 m/s, {} threads)\n\n", threads);
   fmt::print(
@@ -103,26 +116,35 @@ int main(int argc, char** argv) {
       "t_stop | awake at end |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   struct Case {
+    const char* key;
     const char* name;
     double dt;
     bool sleep;
+    bool adaptive;
   };
-  const Case cases[] = {{"sleeping off, dt/2 (reference)", 0.5 * auto_dt, false},
-                        {"sleeping off, auto dt", auto_dt, false},
-                        {"sleeping off, 2 x auto dt (25 steps per contact)", 2.0 * auto_dt, false},
-                        {"sleeping on, auto dt", auto_dt, true}};
+  const Case cases[] = {
+      {"ref", "sleeping off, dt/2 (reference)", 0.5 * auto_dt, false, false},
+      {"auto", "sleeping off, auto dt", auto_dt, false, false},
+      {"double", "sleeping off, 2 x auto dt (25 steps per contact)", 2.0 * auto_dt, false, false},
+      {"sleep", "sleeping on, auto dt", auto_dt, true, false},
+      {"adaptive", "sleeping off, adaptive dt (mean step)", 0.0, false, true}};
   ImpactResult best;
+  bool have_best = false;
   for (const Case& c : cases) {
+    if (picked.find("," + std::string(c.key) + ",") == std::string::npos &&
+        picked != "ref,auto,double,sleep,adaptive")
+      continue;
     Scene s = scene;
     s.run.dt = c.dt;
+    s.run.adaptive_dt = c.adaptive;
     s.sleep.enabled = c.sleep;
     s.run.t_max = 0.1;
     const auto t0 = std::chrono::steady_clock::now();
     const ImpactResult r = run_impact(s, bed.grains, bed.springs, 5.0, threads, {});
     const double wall = seconds_since(t0);
-    if (&c == &cases[0]) best = r;
+    if (!have_best) best = r, have_best = true;
     fmt::print("| {} | {:.3g} | {} | {:.0f} | {:.4f} | {:.1e} | {:.3f} | {:.1e} | {}/{} |\n",
-               c.name, c.dt, r.steps, wall, 1e3 * r.depth, std::abs(r.depth / best.depth - 1.0),
+               c.name, r.dt, r.steps, wall, 1e3 * r.depth, std::abs(r.depth / best.depth - 1.0),
                1e3 * r.t_stop, std::abs(r.t_stop / best.t_stop - 1.0), r.awake_at_end, r.particles);
     std::fflush(stdout);
   }

@@ -36,14 +36,14 @@ std::string format(const char* fmt, auto... args) {
   return buf;
 }
 
-constexpr std::uint32_t kSideJ = 0x80000000u;
-constexpr double kRayleighFraction = 0.2;  // of the Rayleigh time: the conventional bound  //
-                                           // incidence entry: the particle is the pair's j
+constexpr std::uint32_t kSideJ = 0x80000000u;  // incidence entry: the particle is the pair's j
+constexpr double kRayleighFraction = 0.2;      // of the Rayleigh time: the conventional bound
+constexpr double kStepGrowth = 1.02;           // adaptive step: the most it grows per step
 
-// What a contact remembers across a neighbour rebuild.
 // Pairs per chunk of the two-pass force loop (its index buffer lives on the stack).
 constexpr std::size_t kPairChunk = 256;
 
+// What a contact remembers across a neighbour rebuild.
 struct History {
   std::uint32_t partner = 0;  // new slot of the partner (pairs) or wall index
   Vec3 shear;
@@ -73,9 +73,28 @@ struct Engine::State {
   MaterialTable materials;
   std::vector<Wall> walls;
   EngineSettings settings;
-  double dt = 0.0;
+  double dt = 0.0;  // the next step
   double time = 0.0;
   long steps = 0;
+  // The adaptive step (time_step.hpp): constants of the stiffest contact, the largest overlaps
+  // of the last pair pass and wall pass, the step the state allows before the cut into equal
+  // steps, the interval's end (advance_to; +inf: none), the steps' range.
+  double contact_time_unit = 0.0;  // shortest t_c at 1 m/s
+  double overlap_speed = 0.0;      // c of v_ξ² = c ξ^{5/2}
+  double step_cap = 0.0;           // 0.2 T_R
+  double xi_max_pairs = 0.0, xi_max_walls = 0.0;
+  double dt_wanted = 0.0;
+  double target_time = std::numeric_limits<double>::infinity();
+  double dt_smallest = 0.0, dt_largest = 0.0;
+  void init_adaptive();
+  double wanted_step(double vmax2) const;
+  // Cuts what is left of the interval into equal steps of at most `want`.
+  double split(double want) const {
+    const double left = target_time - time;
+    if (!std::isfinite(left) || at_target()) return want;
+    return left / std::max(1.0, std::ceil(left / want - 1e-9));
+  }
+  bool at_target() const { return target_time - time <= 1e-9 * dt; }
   long rebuilds = 0;
   bool friction = false;
   PhaseTimes times;
@@ -197,6 +216,9 @@ struct Engine::State {
     if (!awake[b]) mark(b);
   }
   void rebuild();
+  // The pair list cut into one block per thread (rebuild, and a change of thread count: a
+  // resumed run on another count keeps its list, so its rebuilds and bits are the same).
+  void cut_blocks();
   void permute(const std::vector<std::uint32_t>& order);
   void pair_forces();
   // Sums boundary particles' pairs, adds wall contacts and (kick) the second half kick; returns
@@ -204,10 +226,21 @@ struct Engine::State {
   // Contact sums, walls and the closing half kick of every awake particle. With drift_next,
   // also the next step's opening half kick and drift (the same operations in the same order
   // as a separate pass, so the same bits; one pass over the particles fewer).
-  std::size_t finish_particles(bool kick, bool drift_next = false);
+  // next_h is the next step (its opening kick and drift).
+  std::size_t finish_particles(bool kick, bool drift_next = false, double next_h = 0.0);
   void step(bool fuse_next);
   bool drifted_ahead = false;  // the next step's opening kick and drift are done already
   double ahead_vmax2 = 0.0;    // the largest |v|^2 after that drift
+  double ahead_vnear2 = 0.0;   // the same over particles with a neighbour pair or wall candidate
+  // Per slot: the particle has a neighbour pair or a wall candidate (set by rebuild). Only these
+  // can touch anything before the next rebuild, so only their speeds set the adaptive step (a
+  // grain in free flight, splashed high above the bed, does not).
+  std::vector<std::uint8_t> near;
+  void mark_near() {
+    near.resize(n());
+    for (std::size_t p = 0; p < n(); ++p)
+      near[p] = inc_start[p + 1] > inc_start[p] || wc_start[p + 1] > wc_start[p];
+  }
   void sleep_update();
   void check_energy();
   // Energy came from outside (a velocity, position or stiffness set by the caller): the growth
@@ -277,7 +310,8 @@ Engine::Engine(MaterialTable materials, std::vector<Wall> walls,
   if (!(s.settings.dt > 0.0) || !std::isfinite(s.settings.dt))
     throw std::invalid_argument(
         format("Engine: time step %g s; expected a positive number", s.settings.dt));
-  s.dt = s.settings.dt;
+  s.dt = s.dt_wanted = s.dt_smallest = s.dt_largest = s.settings.dt;
+  if (s.settings.adaptive_dt) s.init_adaptive();
   double g = norm(s.settings.gravity);
   if (g == 0.0) g = 1.0;
   double msum = 0.0;
@@ -315,56 +349,94 @@ RadiusExtremes radius_extremes(int materials, const std::vector<ParticleSpec>& p
   return x;
 }
 
+// The extremes over every pair of sphere sizes (both extremes of each material) and every
+// sphere–wall pair: the shortest Hertz contact at `speed`, and the largest coefficient c of
+// v_ξ² = c ξ^{5/2} (time_step.hpp). The shortest contact is between the smallest spheres.
+struct ContactExtremes {
+  double contact_time = std::numeric_limits<double>::infinity();
+  double overlap_speed = 0.0;
+};
+ContactExtremes contact_extremes(const MaterialTable& materials, const std::vector<Wall>& walls,
+                                 const RadiusExtremes& ext, double speed) {
+  const int nm = materials.count();
+  auto mass = [&](int a, double rad) {
+    return materials.material(a).density * 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
+  };
+  ContactExtremes x;
+  auto pair = [&](double meff, double reff, double estar) {
+    x.contact_time = std::min(x.contact_time, hertz_contact_time(meff, reff, estar, speed));
+    x.overlap_speed = std::max(x.overlap_speed, overlap_speed_coefficient(meff, reff, estar));
+  };
+  for (int a = 0; a < nm; ++a) {
+    if (ext.rmax[a] == 0.0) continue;
+    for (double ra : {ext.rmin[a], ext.rmax[a]}) {
+      for (int b = 0; b < nm; ++b) {
+        if (ext.rmax[b] == 0.0) continue;
+        for (double rb : {ext.rmin[b], ext.rmax[b]}) {
+          const double reff = ra * rb / (ra + rb);
+          const double meff = mass(a, ra) * mass(b, rb) / (mass(a, ra) + mass(b, rb));
+          pair(meff, reff, materials.pair(a, b).effective_modulus);
+        }
+      }
+      for (const Wall& w : walls)
+        pair(mass(a, ra), ra, materials.pair(a, w.material).effective_modulus);
+    }
+  }
+  return x;
+}
+
+// The Rayleigh-wave bound, a fraction of T_R of the smallest sphere of each material: rarely
+// the tighter one for hard grains at metres per second, but it keeps slow scenes safe.
+double rayleigh_bound(const MaterialTable& materials, const RadiusExtremes& ext) {
+  double tr = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < materials.count(); ++a) {
+    if (ext.rmax[a] == 0.0) continue;
+    const Material& mat = materials.material(a);
+    const double shear = mat.youngs_modulus / (2.0 * (1.0 + mat.poisson_ratio));
+    tr = std::min(tr, rayleigh_time(ext.rmin[a], mat.density, shear, mat.poisson_ratio));
+  }
+  return kRayleighFraction * tr;
+}
+
 }  // namespace
 
 double Engine::shortest_contact_time(const MaterialTable& materials, const std::vector<Wall>& walls,
                                      const std::vector<ParticleSpec>& particles, double speed) {
   if (!(speed > 0.0))
     throw std::invalid_argument("shortest_contact_time: expected speed must be > 0");
-  // The shortest contact is between the smallest spheres (both extremes are tried).
-  const int nm = materials.count();
-  const auto [rmin, rmax] = radius_extremes(nm, particles);
-  auto mass = [&](int a, double rad) {
-    return materials.material(a).density * 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
-  };
-  double tc = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < nm; ++a) {
-    if (rmax[a] == 0.0) continue;
-    for (double ra : {rmin[a], rmax[a]}) {
-      for (int b = 0; b < nm; ++b) {
-        if (rmax[b] == 0.0) continue;
-        for (double rb : {rmin[b], rmax[b]}) {
-          const double reff = ra * rb / (ra + rb);
-          const double meff = mass(a, ra) * mass(b, rb) / (mass(a, ra) + mass(b, rb));
-          tc = std::min(
-              tc, hertz_contact_time(meff, reff, materials.pair(a, b).effective_modulus, speed));
-        }
-      }
-      for (const Wall& w : walls)
-        tc = std::min(
-            tc, hertz_contact_time(mass(a, ra), ra, materials.pair(a, w.material).effective_modulus,
-                                   speed));
-    }
-  }
-  return tc;
+  return contact_extremes(materials, walls, radius_extremes(materials.count(), particles), speed)
+      .contact_time;
 }
 
 double Engine::automatic_time_step(const MaterialTable& materials, const std::vector<Wall>& walls,
                                    const std::vector<ParticleSpec>& particles, double speed,
                                    double steps_per_contact) {
   const double tc = shortest_contact_time(materials, walls, particles, speed);
-  const int nm = materials.count();
-  const auto [rmin, rmax] = radius_extremes(nm, particles);
-  // The Rayleigh-wave bound, a fraction of T_R of the smallest sphere of each material: rarely
-  // the tighter one for hard grains at metres per second, but it keeps slow scenes safe.
-  double tr = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < nm; ++a) {
-    if (rmax[a] == 0.0) continue;
-    const Material& mat = materials.material(a);
-    const double shear = mat.youngs_modulus / (2.0 * (1.0 + mat.poisson_ratio));
-    tr = std::min(tr, rayleigh_time(rmin[a], mat.density, shear, mat.poisson_ratio));
+  return std::min(tc / steps_per_contact,
+                  rayleigh_bound(materials, radius_extremes(materials.count(), particles)));
+}
+
+void Engine::State::init_adaptive() {
+  RadiusExtremes ext{
+      std::vector<double>(materials.count(), std::numeric_limits<double>::infinity()),
+      std::vector<double>(materials.count(), 0.0)};
+  for (std::size_t p = 0; p < n(); ++p) {
+    ext.rmin[mat[p]] = std::min(ext.rmin[mat[p]], r[p]);
+    ext.rmax[mat[p]] = std::max(ext.rmax[mat[p]], r[p]);
   }
-  return std::min(tc / steps_per_contact, kRayleighFraction * tr);
+  const ContactExtremes c = contact_extremes(materials, walls, ext, 1.0);
+  contact_time_unit = c.contact_time;
+  overlap_speed = c.overlap_speed;
+  step_cap = rayleigh_bound(materials, ext);
+}
+
+double Engine::State::wanted_step(double vmax2) const {
+  const double xi = std::max(xi_max_pairs, xi_max_walls);
+  const double v2 = std::max(vmax2, overlap_speed * xi * xi * std::sqrt(xi));
+  double h = step_cap;
+  if (v2 > 0.0)
+    h = std::min(h, contact_time_unit * std::pow(v2, -0.1) / settings.steps_per_contact);
+  return std::min(h, kStepGrowth * dt_wanted);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,6 +451,51 @@ void Engine::State::permute(const std::vector<std::uint32_t>& order) {
   apply(r), apply(m), apply(inv_m), apply(inv_i), apply(mat);
   apply(awake), apply(can_sleep), apply(quiet), apply(id), apply(reach), apply(touched);
   for (std::size_t k = 0; k < order.size(); ++k) slot[id[k]] = static_cast<std::uint32_t>(k);
+}
+
+void Engine::State::cut_blocks() {
+  const std::size_t np = n();
+  const std::size_t P = pi.size();
+  // Force blocks: one per thread, cut so that each takes about the same time. The cuts are
+  // placed in particle slots: with the last interval's times per block (cost spread evenly over
+  // its slots) when there are any, else with a contact costing twelve near pairs.
+  {
+    const int old_blocks = blocks;
+    blocks = threads();
+    std::vector<double> density(np, 0.0);  // cost per owner slot
+    const bool timed =
+        old_blocks == blocks && blocks > 1 &&
+        slot_begin.size() == static_cast<std::size_t>(blocks) + 1 &&
+        std::all_of(block_seconds.begin(), block_seconds.end(), [](double t) { return t > 0.0; });
+    if (timed) {
+      for (int b = 0; b < blocks; ++b) {
+        const std::size_t lo = std::min(slot_begin[b], np), hi = std::min(slot_begin[b + 1], np);
+        for (std::size_t p = lo; p < hi; ++p)
+          density[p] = block_seconds[b] / static_cast<double>(hi - lo);
+      }
+    } else {
+      for (std::size_t k = 0; k < P; ++k) density[pi[k]] += poverlap[k] > 0.0 ? 12.0 : 1.0;
+    }
+    slot_begin = cut_by_cost(density, blocks);
+    block_begin.assign(static_cast<std::size_t>(blocks) + 1, P);
+    for (int c = 0; c < blocks; ++c)
+      block_begin[c] = static_cast<std::size_t>(
+          std::lower_bound(pi.begin(), pi.end(), static_cast<std::uint32_t>(slot_begin[c])) -
+          pi.begin());
+    block_seconds.assign(static_cast<std::size_t>(blocks), 0.0);
+  }
+  owner.assign(np, -2);  // −2: no pair yet
+  for (int b = 0; b < blocks; ++b)
+    for (std::size_t k = block_begin[b]; k < block_begin[b + 1]; ++k)
+      for (std::uint32_t p : {pi[k], pj[k]}) owner[p] = owner[p] == -2 || owner[p] == b ? b : -1;
+  block_owned.assign(static_cast<std::size_t>(blocks), {});
+  for (std::size_t p = 0; p < np; ++p) {
+    if (owner[p] == -2)
+      owner[p] = static_cast<int>(p * blocks / np);  // isolated: any block zeroes it
+    if (owner[p] >= 0) block_owned[owner[p]].push_back(static_cast<std::uint32_t>(p));
+  }
+
+  finish_begin.clear();  // the finishing ranges follow the owners
 }
 
 void Engine::State::rebuild() {
@@ -466,44 +583,7 @@ void Engine::State::rebuild() {
     }
   }
 
-  // 6. Force blocks: one per thread, cut so that each takes about the same time. The cuts are
-  // placed in particle slots: with the last interval's times per block (cost spread evenly over
-  // its slots) when there are any, else with a contact costing twelve near pairs.
-  {
-    const int old_blocks = blocks;
-    blocks = threads();
-    std::vector<double> density(np, 0.0);  // cost per owner slot
-    const bool timed =
-        old_blocks == blocks && blocks > 1 &&
-        slot_begin.size() == static_cast<std::size_t>(blocks) + 1 &&
-        std::all_of(block_seconds.begin(), block_seconds.end(), [](double t) { return t > 0.0; });
-    if (timed) {
-      for (int b = 0; b < blocks; ++b) {
-        const std::size_t lo = std::min(slot_begin[b], np), hi = std::min(slot_begin[b + 1], np);
-        for (std::size_t p = lo; p < hi; ++p)
-          density[p] = block_seconds[b] / static_cast<double>(hi - lo);
-      }
-    } else {
-      for (std::size_t k = 0; k < P; ++k) density[pi[k]] += poverlap[k] > 0.0 ? 12.0 : 1.0;
-    }
-    slot_begin = cut_by_cost(density, blocks);
-    block_begin.assign(static_cast<std::size_t>(blocks) + 1, P);
-    for (int c = 0; c < blocks; ++c)
-      block_begin[c] = static_cast<std::size_t>(
-          std::lower_bound(pi.begin(), pi.end(), static_cast<std::uint32_t>(slot_begin[c])) -
-          pi.begin());
-    block_seconds.assign(static_cast<std::size_t>(blocks), 0.0);
-  }
-  owner.assign(np, -2);  // −2: no pair yet
-  for (int b = 0; b < blocks; ++b)
-    for (std::size_t k = block_begin[b]; k < block_begin[b + 1]; ++k)
-      for (std::uint32_t p : {pi[k], pj[k]}) owner[p] = owner[p] == -2 || owner[p] == b ? b : -1;
-  block_owned.assign(static_cast<std::size_t>(blocks), {});
-  for (std::size_t p = 0; p < np; ++p) {
-    if (owner[p] == -2)
-      owner[p] = static_cast<int>(p * blocks / np);  // isolated: any block zeroes it
-    if (owner[p] >= 0) block_owned[owner[p]].push_back(static_cast<std::uint32_t>(p));
-  }
+  cut_blocks();  // 6.
 
   // 7. Wall candidates: only particles within reach of a wall pay for wall checks.
   std::vector<std::uint32_t> kw_start(np + 1, 0);
@@ -531,6 +611,7 @@ void Engine::State::rebuild() {
     wc_start[p + 1] = static_cast<std::uint32_t>(wc_wall.size());
   }
   finish_begin.clear();  // recut by the next finishing pass
+  mark_near();
   travel = 0.0;
   chunks_dirty = true;
   ++rebuilds;
@@ -607,7 +688,8 @@ void Engine::State::pair_forces() {
   if (batches.size() < static_cast<std::size_t>(blocks))
     batches.resize(static_cast<std::size_t>(blocks));
   std::size_t worst = P;  // first pair (lowest index) over the overlap guard
-#pragma omp parallel num_threads(blocks)
+  double xi_max = 0.0;
+#pragma omp parallel num_threads(blocks) reduction(max : xi_max)
   {
     std::size_t my_worst = P;
 #pragma omp for schedule(static, 1) nowait
@@ -681,6 +763,7 @@ void Engine::State::pair_forces() {
             if (own_b) f[b] -= force, tq[b] -= n_cross_ft * (r[b] - half);
             if (!(own_a && own_b) || record_all) pforce[k] = force, pcross[k] = n_cross_ft;
             if (record_all) mark_touched(a, b);
+            xi_max = std::max(xi_max, xi);
             if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
           }
         }
@@ -691,10 +774,11 @@ void Engine::State::pair_forces() {
     worst = std::min(worst, my_worst);
   }
   times.contacts += seconds_since(t0);
+  xi_max_pairs = xi_max;
   if (worst < P) fail_overlap(worst, false);
 }
 
-std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
+std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double next_h) {
   const auto t0 = Clock::now();
   const std::size_t np = n();
   const bool fr = friction;
@@ -706,11 +790,13 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
   const double limit = settings.guard.max_overlap;
   std::size_t worst = wc_wall.size();
   std::size_t bad = np;
-  double vmax2 = 0.0;
+  const double next_half = 0.5 * next_h;
+  double vmax2 = 0.0, vnear2 = 0.0;
+  double xi_max = 0.0;
   // Cut after every rebuild (which clears them), a load, or a change of thread count.
   if (finish_begin.size() != static_cast<std::size_t>(std::max(1, threads())) + 1)
     cut_finish_ranges();
-#pragma omp parallel num_threads(threads()) reduction(max : vmax2)
+#pragma omp parallel num_threads(threads()) reduction(max : vmax2, vnear2, xi_max)
   {
     std::size_t my_worst = wc_wall.size();
     std::size_t my_bad = np;
@@ -743,6 +829,7 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
         wc_force[k] = c.force, wc_overlap[k] = xi;
         fs += c.force;
         ts -= c.n_cross_ft * arm;
+        xi_max = std::max(xi_max, xi);
         if (xi > limit * r[p] && k < my_worst) my_worst = k;
       }
       if (gamma > 0.0) {
@@ -754,10 +841,12 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
         v[p] += (fs * inv_m[p] + g) * half_dt;
         w[p] += ts * (inv_i[p] * half_dt);
         if (drift_next) {
-          v[p] += (fs * inv_m[p] + g) * half_dt;
-          w[p] += ts * (inv_i[p] * half_dt);
-          x[p] += v[p] * h;
-          vmax2 = std::max(vmax2, norm2(v[p]));
+          v[p] += (fs * inv_m[p] + g) * next_half;
+          w[p] += ts * (inv_i[p] * next_half);
+          x[p] += v[p] * next_h;
+          const double v2 = norm2(v[p]);
+          vmax2 = std::max(vmax2, v2);
+          if (near[p]) vnear2 = std::max(vnear2, v2);
         }
         if (!(is_finite(v[p]) && is_finite(w[p]) && is_finite(x[p])) && p < my_bad) my_bad = p;
       }
@@ -776,6 +865,8 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next) {
   times.walls += seconds_since(t0);
   drifted_ahead = drift_next;
   ahead_vmax2 = vmax2;
+  ahead_vnear2 = vnear2;
+  xi_max_walls = xi_max;
   if (worst < wc_wall.size()) fail_overlap(worst, true);
   return bad;
 }
@@ -862,34 +953,50 @@ void Engine::State::step(bool fuse_next) {
   fuse_next = fuse_next && !settings.sleep.enabled && !checks_energy;
   if (settings.sleep.enabled) sleep_update();
 
-  double vmax2 = ahead_vmax2;
+  double vmax2 = ahead_vmax2, vnear2 = ahead_vnear2;
   if (!drifted_ahead) {
     const auto t0 = Clock::now();
-    vmax2 = 0.0;
-#pragma omp parallel for num_threads(nt) schedule(static, 1) reduction(max : vmax2)
+    vmax2 = 0.0, vnear2 = 0.0;
+#pragma omp parallel for num_threads(nt) schedule(static, 1) reduction(max : vmax2, vnear2)
     for (int blk = 0; blk < blocks; ++blk)
       for (std::size_t p = slot_begin[blk]; p < slot_begin[blk + 1]; ++p) {
         if (!awake[p]) continue;
         v[p] += (f[p] * inv_m[p] + g) * half;
         w[p] += tq[p] * (inv_i[p] * half);
         x[p] += v[p] * h;
-        vmax2 = std::max(vmax2, norm2(v[p]));
+        const double v2 = norm2(v[p]);
+        vmax2 = std::max(vmax2, v2);
+        if (near[p]) vnear2 = std::max(vnear2, v2);
       }
     times.integration += seconds_since(t0);
   }
   drifted_ahead = false;
   time += h;
   ++steps;
+  dt_smallest = std::min(dt_smallest, h), dt_largest = std::max(dt_largest, h);
   // No particle has moved further than `travel` since the list was built: rebuild at half the
   // skin (a bound, so no per-particle displacement needs storing or checking).
   travel += std::sqrt(vmax2) * h;
   if (travel > 0.5 * settings.skin || force_rebuild) {
     force_rebuild = false;
     rebuild();
+    if (settings.adaptive_dt) {  // grains just listed count at once
+      vnear2 = 0.0;
+      for (std::size_t p = 0; p < np; ++p)
+        if (near[p] && awake[p]) vnear2 = std::max(vnear2, norm2(v[p]));
+    }
   }
 
+  if (blocks != threads()) cut_blocks();
   pair_forces();
-  const std::size_t bad = finish_particles(true, fuse_next);
+  double next_h = h;
+  if (settings.adaptive_dt) {
+    dt_wanted = wanted_step(vnear2);
+    next_h = split(dt_wanted);
+    fuse_next = fuse_next && !at_target();  // the next interval cuts its own steps
+  }
+  const std::size_t bad = finish_particles(true, fuse_next, next_h);
+  dt = next_h;
   if (bad < np)
     throw NumericalFailure(
         format("numerical failure at t = %.6g s (step %ld): particle %u has a non-finite "
@@ -905,6 +1012,27 @@ void Engine::step() {
 
 void Engine::run(long steps) {
   for (long k = 0; k < steps; ++k) s_->step(k + 1 < steps);
+}
+
+void Engine::advance_to(double t) {
+  State& s = *s_;
+  if (!(t > s.time)) return;
+  if (!s.settings.adaptive_dt) {
+    run(std::max(1L, std::lround((t - s.time) / s.dt)));
+    s.time = t;
+    return;
+  }
+  s.target_time = t;
+  s.dt = s.split(s.dt_wanted);  // (no step is ahead: run and advance_to end unfused)
+  try {
+    while (!s.at_target()) s.step(true);
+  } catch (...) {
+    s.target_time = std::numeric_limits<double>::infinity();
+    throw;
+  }
+  s.target_time = std::numeric_limits<double>::infinity();
+  s.time = t;
+  s.dt = s.dt_wanted;
 }
 
 Energies Engine::State::compute_energies() const {
@@ -947,7 +1075,7 @@ void Engine::State::check_energy() {
 
 namespace {
 
-constexpr std::uint64_t kCheckpointMagic = 0x4749444543484b32ull;  // "GIDECHK2"
+constexpr std::uint64_t kCheckpointMagic = 0x4749444543484b33ull;  // "GIDECHK3"
 
 }  // namespace
 
@@ -984,6 +1112,8 @@ void Engine::save(std::ostream& out) const {
       w.vec(s.wc_overlap);
   w.pod(s.force_rebuild), w.pod(s.records_stale), w.pod(s.e_min), w.pod(s.e_scale),
       w.pod(s.weight_scale);
+  w.pod(s.dt_wanted), w.pod(s.dt_smallest), w.pod(s.dt_largest), w.pod(s.xi_max_pairs),
+      w.pod(s.xi_max_walls);
   w.pod(kCheckpointMagic);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
@@ -1032,6 +1162,8 @@ Engine Engine::load(std::istream& in) {
       r.vec(s.wc_overlap);
   s.force_rebuild = r.pod<bool>(), s.records_stale = r.pod<bool>(), s.e_min = r.pod<double>(),
   s.e_scale = r.pod<double>(), s.weight_scale = r.pod<double>();
+  s.dt_wanted = r.pod<double>(), s.dt_smallest = r.pod<double>(), s.dt_largest = r.pod<double>(),
+  s.xi_max_pairs = r.pod<double>(), s.xi_max_walls = r.pod<double>();
   if (r.pod<std::uint64_t>() != kCheckpointMagic)
     throw std::runtime_error("checkpoint: corrupt (end marker)");
   const std::size_t n = s.x.size();
@@ -1040,6 +1172,8 @@ Engine Engine::load(std::istream& in) {
       s.wc_start.size() != n + 1 || static_cast<int>(s.block_owned.size()) != s.blocks)
     throw std::runtime_error("checkpoint: inconsistent array sizes");
   s.builder.emplace(s.r, s.settings.skin);
+  s.mark_near();
+  if (s.settings.adaptive_dt) s.init_adaptive();
   return e;
 }
 
@@ -1051,6 +1185,12 @@ double Engine::time() const {
 }
 double Engine::dt() const {
   return s_->dt;
+}
+double Engine::smallest_step() const {
+  return s_->dt_smallest;
+}
+double Engine::largest_step() const {
+  return s_->dt_largest;
 }
 double Engine::skin() const {
   return s_->settings.skin;
@@ -1142,14 +1282,14 @@ void Engine::set_materials(MaterialTable materials, double dt) {
     throw std::invalid_argument("Engine::set_materials: expected a positive time step");
   s_->materials = std::move(materials);
   s_->friction = s_->materials.any_friction();
-  s_->dt = s_->settings.dt = dt;
+  s_->dt = s_->dt_wanted = s_->settings.dt = dt;
+  if (s_->settings.adaptive_dt) s_->init_adaptive();
   s_->force_rebuild = true;  // pair and wall constants are recomputed there
   s_->restart_energy_guard();
 }
 
 void Engine::set_threads(int threads) {
-  s_->settings.threads = std::max(1, threads);
-  s_->force_rebuild = true;  // the blocks follow the thread count
+  s_->settings.threads = std::max(1, threads);  // the blocks follow at the next step
 }
 void Engine::set_viscous_damping(double gamma) {
   if (!(gamma >= 0.0)) throw std::invalid_argument("Engine::set_viscous_damping: expected >= 0");

@@ -72,6 +72,10 @@ struct EngineSettings {
   double dt = 0.0;              // s; 0 = automatic (time_step.hpp)
   double expected_speed = 1.0;  // m/s: fastest relative contact speed, for the automatic step
   double steps_per_contact = 50.0;
+  // Adaptive step: every step resolves the shortest contact that the current state can make
+  // (time_step.hpp, "adaptive") with `steps_per_contact` steps, at most 0.2 T_R; `dt` is then
+  // only the first step. Off: every step is `dt`.
+  bool adaptive_dt = false;
   Vec3 gravity{0.0, 0.0, -9.81};
   double skin = 0.0;  // m; 0 = 0.1 × the median diameter
   // Background drag −γ m v and −γ I ω on every awake particle (s^-1). For bed preparation only
@@ -144,9 +148,16 @@ class Engine {
 
   void step();
   void run(long steps);
+  // Steps until time() == t exactly (t > time()): with a fixed step, round((t − time())/dt)
+  // steps and the clock set to t; with the adaptive step, the interval cut into equal steps no
+  // longer than the state allows. So samples taken between calls lie on the caller's grid.
+  void advance_to(double t);
 
   double time() const;
-  double dt() const;
+  double dt() const;  // the step the next step() takes
+  // The shortest and longest step taken so far (both dt() before the first step).
+  double smallest_step() const;
+  double largest_step() const;
   double skin() const;  // neighbour-list skin (m), resolved from the settings
   long steps() const;
   long rebuilds() const;

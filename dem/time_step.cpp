@@ -25,6 +25,10 @@ double hertz_max_overlap(double m, double r, double e, double v) {
   return std::pow(15.0 * m * v * v / (16.0 * e * std::sqrt(r)), 0.4);
 }
 
+double overlap_speed_coefficient(double m, double r, double e) {
+  return 16.0 * e * std::sqrt(r) / (15.0 * m);
+}
+
 double hertz_peak_force(double m, double r, double e, double v) {
   const double xi = hertz_max_overlap(m, r, e, v);
   return 4.0 / 3.0 * e * std::sqrt(r) * xi * std::sqrt(xi);

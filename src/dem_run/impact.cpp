@@ -69,13 +69,14 @@ Snapshot take_snapshot(const dem::Engine& e, double time, double axis_y, double 
 
 namespace {
 
-constexpr std::uint64_t kImpactMagic = 0x4749494d50434b31ull;  // "GIIMPCK1"
+constexpr std::uint64_t kImpactMagic = 0x4749494d50434b32ull;  // "GIIMPCK2"
 
 // Everything an impact needs to continue: the loop's own state, the trace so far and the engine.
 struct Loop {
   std::uint32_t proj = 0;
   double z0 = 0.0, t_start = 0.0, below_since = -1.0;
   std::uint64_t next_snapshot = 0;
+  double wall_before = 0.0;  // wall seconds of the earlier segments of a resumed run
 };
 
 void save_checkpoint(const std::string& path, const Loop& loop, const ImpactResult& r,
@@ -122,6 +123,13 @@ dem::Engine load_checkpoint(const std::string& path, double v0, Loop& loop, Impa
   }
 }
 
+// The steps taken: with the adaptive step, dt is their mean over the run.
+void fill_steps(ImpactResult& r, const dem::Engine& e, double t) {
+  r.dt_mode = e.settings().adaptive_dt ? "adaptive" : "fixed";
+  r.dt_min = e.smallest_step(), r.dt_max = e.largest_step();
+  if (e.settings().adaptive_dt && e.steps() > 0) r.dt = t / static_cast<double>(e.steps());
+}
+
 }  // namespace
 
 ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
@@ -163,6 +171,11 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   const double slab =
       scene.output.slab_width > 0.0 ? scene.output.slab_width : scene.projectile.diameter * 2.0;
   const long per_sample = std::max(1L, std::lround(scene.output.trace_interval / e.dt()));
+  const bool adaptive = e.settings().adaptive_dt;
+  auto elapsed = [&] {
+    return loop.wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
   auto sample = [&](double t) {
     r.t.push_back(t);
     r.z.push_back(loop.z0 - e.position(proj).z);
@@ -176,8 +189,14 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   long steps_at_report = e.steps();
   r.ended = "t_max";
   while (true) {
-    e.run(per_sample);
-    const double t = e.time() - loop.t_start;
+    double t = 0.0;
+    if (adaptive) {  // samples on the trace grid exactly; the engine cuts each interval
+      t = static_cast<double>(r.t.size()) * scene.output.trace_interval;
+      e.advance_to(loop.t_start + t);
+    } else {
+      e.run(per_sample);
+      t = e.time() - loop.t_start;
+    }
     sample(t);
     while (loop.next_snapshot < scene.output.snapshots.size() &&
            scene.output.snapshots[loop.next_snapshot] <= t + 0.5 * e.dt())
@@ -199,15 +218,17 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
           checkpoint.every_seconds > 0.0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint.every_seconds;
       if (stop_here || due) {
-        save_checkpoint(checkpoint.path, loop, r, e);
+        Loop saved = loop;
+        saved.wall_before = elapsed();
+        save_checkpoint(checkpoint.path, saved, r, e);
         last_checkpoint = now;
         if (stop_here) {
           r.ended = "interrupted";
           r.t_stop = t;
           r.depth = r.z.back();
           r.steps = e.steps();
-          r.wall_seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+          r.wall_seconds = elapsed();
+          fill_steps(r, e, t);
           return r;
         }
       }
@@ -219,6 +240,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
         p.time = t, p.t_max = scene.run.t_max, p.depth = r.z.back(), p.speed = r.v.back();
         p.steps_per_second = static_cast<double>(e.steps() - steps_at_report) / since;
         p.eta_seconds = (scene.run.t_max - t) / e.dt() / std::max(1.0, p.steps_per_second);
+        if (adaptive) p.dt = e.dt();
         if (scene.sleep.enabled) p.awake = e.awake_count(), p.particles = e.size();
         progress(p);
         last_report = now;
@@ -230,7 +252,8 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   r.F_avg = time_average(r.t, r.F, scene.output.force_window);
   r.steps = e.steps();
   r.awake_at_end = e.awake_count();
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.wall_seconds = elapsed();
+  fill_steps(r, e, r.t.back());
   if (!checkpoint.path.empty()) {
     std::error_code ignored;
     std::filesystem::remove(checkpoint.path, ignored);  // complete: the checkpoint has served

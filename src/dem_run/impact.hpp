@@ -26,7 +26,9 @@ struct ImpactResult {
   double depth = 0.0, t_stop = 0.0;
   std::string ended;               // "rest", "t_max" or "interrupted"
   std::string engine = "dem_run";  // or "lammps"
-  double dt = 0.0;
+  double dt = 0.0;                 // the step; with dt_mode "adaptive", the mean step
+  std::string dt_mode = "fixed";
+  double dt_min = 0.0, dt_max = 0.0;  // the shortest and longest step taken
   long steps = 0;
   double wall_seconds = 0.0;
   std::size_t awake_at_end = 0, particles = 0;
@@ -37,6 +39,7 @@ struct ImpactProgress {
   double time = 0.0, t_max = 0.0, depth = 0.0, speed = 0.0, steps_per_second = 0.0,
          eta_seconds = 0.0;
   std::size_t awake = 0, particles = 0;  // awake counts only with sleeping on (else 0)
+  double dt = 0.0;                       // the step now, with the adaptive step (else 0)
 };
 
 // The stop rule, one sample at a time: at rest once |v| has stayed below `threshold` while the

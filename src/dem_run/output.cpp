@@ -38,6 +38,9 @@ void write_impact(const std::string& path, const ImpactResult& r, const Scene& s
     h5::write_attribute(file, "ended", r.ended);
     h5::write_attribute(file, "engine", r.engine);
     h5::write_attribute(file, "dt", r.dt);
+    h5::write_attribute(file, "dt_mode", r.dt_mode);
+    h5::write_attribute(file, "dt_min", r.dt_min);
+    h5::write_attribute(file, "dt_max", r.dt_max);
     h5::write_attribute(file, "steps", static_cast<double>(r.steps));
     h5::write_attribute(file, "wall_seconds", r.wall_seconds);
     h5::write_attribute(file, "particles", static_cast<double>(r.particles));
@@ -159,8 +162,11 @@ ParticleRun run_particles(const Scene& scene, int threads) {
     }
   };
   sample();
-  while (e.time() < scene.run.t_max) {
-    e.run(per_sample);
+  for (long k = 1; e.time() < scene.run.t_max; ++k) {
+    if (s.adaptive_dt)
+      e.advance_to(static_cast<double>(k) * scene.output.trace_interval);
+    else
+      e.run(per_sample);
     sample();
   }
   run.steps = e.steps();

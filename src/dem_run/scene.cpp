@@ -185,6 +185,7 @@ dem::MaterialTable Scene::material_table() const {
 dem::EngineSettings Scene::engine_settings(double expected_speed, int threads) const {
   dem::EngineSettings s;
   s.dt = run.dt;
+  s.adaptive_dt = run.adaptive_dt;
   s.expected_speed = expected_speed;
   s.steps_per_contact = run.steps_per_contact;
   s.threads = threads;
@@ -271,12 +272,19 @@ Scene parse_scene(const std::string& text, const std::string& source,
     Reader r(*t, "run", source);
     if (r.has("dt")) {
       const toml::node& n = r.node("dt");
-      if (n.is_string() && *n.value<std::string>() == "auto") {
+      const std::string word = n.is_string() ? *n.value<std::string>() : "";
+      if (word == "auto" || word == "adaptive") {
         sc.run.dt = 0.0;
+        sc.run.adaptive_dt = word == "adaptive";
+      } else if (n.is_string()) {
+        throw InputError(source, "run.dt", "\"" + word + "\"",
+                         "expected \"auto\", \"adaptive\" or a positive time step (s)");
       } else {
         sc.run.dt = r.number("dt");
+        sc.run.adaptive_dt = false;
         if (!(sc.run.dt > 0.0))
-          fail(source, "run.dt", sc.run.dt, "expected \"auto\" or a positive time step (s)");
+          fail(source, "run.dt", sc.run.dt,
+               "expected \"auto\", \"adaptive\" or a positive time step (s)");
       }
     }
     sc.run.steps_per_contact = r.positive("steps_per_contact", "steps", sc.run.steps_per_contact);

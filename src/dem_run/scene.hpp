@@ -35,7 +35,8 @@ struct ProjectileSpec {
 };
 
 struct RunSpec {
-  double dt = 0.0;  // s; 0 = automatic
+  double dt = 0.0;           // s; 0 = automatic (the first step when adaptive)
+  bool adaptive_dt = false;  // dt = "adaptive": every step from the state (dem/time_step.hpp)
   double steps_per_contact = 50.0;
   double t_max = 0.05;                  // s after first contact
   double stop_ratio = 1e-3;             // stop when |v| / v0 stays below this ...

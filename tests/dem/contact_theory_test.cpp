@@ -88,6 +88,37 @@ TEST_P(SphereSphere, MatchesHertzTheoryAtTheAutomaticStep) {
   EXPECT_NEAR(c.restitution, 1.0, 0.01);
 }
 
+// The adaptive step, started with the step of a speed 100× lower (2.5× too long for this
+// collision): it follows the state, so the collision meets the theory as at the automatic step.
+TEST_P(SphereSphere, MatchesHertzTheoryWithTheAdaptiveStep) {
+  const HertzCase hc = GetParam();
+  MaterialTable mt({glass(1.0, 0.0)});
+  const double va = 0.5 * hc.speed;
+  std::vector<ParticleSpec> ps{
+      {{0, 0, 0}, {va, 0, 0}, {}, hc.radius_a, 0},
+      {{hc.radius_a + hc.radius_b + 1e-5, 0, 0}, {-va, 0, 0}, {}, hc.radius_b, 0}};
+  EngineSettings s = no_gravity(0.0, 0.01 * hc.speed);
+  s.adaptive_dt = true;
+  Engine e(mt, {}, ps, s);
+  const double first = e.dt();
+  auto overlap = [&](const Engine& en) {
+    return hc.radius_a + hc.radius_b - norm(en.position(1) - en.position(0));
+  };
+  auto force = [](const Engine& en) { return norm(en.contact_force(0)); };
+  auto rebound = [](const Engine& en) { return en.velocity(1).x - en.velocity(0).x; };
+  const Collision c = collide(e, overlap, force, hc.speed, rebound);
+  const double meff = e.mass(0) * e.mass(1) / (e.mass(0) + e.mass(1));
+  const double reff = hc.radius_a * hc.radius_b / (hc.radius_a + hc.radius_b);
+  const double estar = mt.pair(0, 0).effective_modulus;
+  if (hertz_contact_time(meff, reff, estar, 0.5 * hc.speed) / 50.0 < 0.9 * first) {
+    EXPECT_LT(e.smallest_step(), 0.9 * first) << "the step must have shortened";
+  }
+  EXPECT_NEAR(c.duration / hertz_contact_time(meff, reff, estar, hc.speed), 1.0, 0.01);
+  EXPECT_NEAR(c.max_overlap / hertz_max_overlap(meff, reff, estar, hc.speed), 1.0, 0.01);
+  EXPECT_NEAR(c.peak_force / hertz_peak_force(meff, reff, estar, hc.speed), 1.0, 0.01);
+  EXPECT_NEAR(c.restitution, 1.0, 0.01);
+}
+
 INSTANTIATE_TEST_SUITE_P(SizesAndSpeeds, SphereSphere,
                          ::testing::Values(HertzCase{2e-3, 2e-3, 0.1}, HertzCase{2e-3, 2e-3, 5.0},
                                            HertzCase{1.6e-3, 2.4e-3, 1.0},
@@ -181,6 +212,31 @@ TEST_P(Restitution, ReboundMatchesTheRequestedCoefficient) {
         [](const Engine& en) { return en.velocity(1).x - en.velocity(0).x; });
   }
   EXPECT_NEAR(c.restitution / rc.e, 1.0, 0.01) << "e = " << rc.e << ", v = " << rc.speed;
+}
+
+TEST(AdaptiveStep, RestitutionIsKeptAndTheStepReturnsToTheCapInFreeFlight) {
+  // e = 0.9 against the floor at 2 m/s, no gravity: the step shortens for the contact and grows
+  // back, 2% per step at most, to 0.2 T_R once the sphere has left the wall's reach.
+  MaterialTable mt({glass(0.9, 0.0)});
+  const double radius = 2e-3, speed = 2.0;
+  std::vector<Wall> walls{{"floor", {0, 0, 0}, {0, 0, 1}, 0}};
+  EngineSettings s = no_gravity(0.0, speed);
+  s.adaptive_dt = true;
+  Engine e(mt, walls, {{{0, 0, radius + 1e-5}, {0, 0, -speed}, {}, radius, 0}}, s);
+  const Collision c = collide(
+      e, [&](const Engine& en) { return radius - en.position(0).z; },
+      [](const Engine& en) { return en.contact_force(0).z; }, speed,
+      [](const Engine& en) { return en.velocity(0).z; });
+  EXPECT_NEAR(c.restitution / 0.9, 1.0, 0.01);
+  e.advance_to(e.time() + 1e-3);  // 1.8 mm of flight: beyond the skin
+  const Material& g = mt.material(0);
+  const double cap =
+      0.2 * rayleigh_time(radius, g.density, g.youngs_modulus / (2.0 * (1.0 + g.poisson_ratio)),
+                          g.poisson_ratio);
+  EXPECT_DOUBLE_EQ(e.dt(), cap);  // what the state allows, before the interval's equal cut
+  EXPECT_LE(e.largest_step(), cap);
+  EXPECT_GT(e.largest_step(), 0.99 * cap);
+  EXPECT_LT(e.smallest_step(), 0.6 * cap);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -9,6 +9,7 @@
 
 #include "dem/engine.hpp"
 #include "dem/impact_setup.hpp"
+#include "dem/time_step.hpp"
 #include "tests/dem/dem_test_support.hpp"
 
 namespace gi::dem {
@@ -145,6 +146,56 @@ TEST(Statics, SphereOnAWallSettlesToTheHertzOverlap) {
   const double expected = std::pow(en.mass(0) * 9.81 / kn, 2.0 / 3.0);
   EXPECT_NEAR((radius - en.position(0).z) / expected, 1.0, 1e-3);
   EXPECT_LT(std::abs(en.velocity(0).z), 1e-6);
+}
+
+TEST(AdaptiveStep, ASphereLoadedHardRestsAtTheHertzOverlapWithAStepShorterThanTheCap) {
+  // Under 1e4 g the static contact is as stiff as a collision at ~0.4 m/s: the step follows the
+  // overlap (not only the speeds, which are zero), and the sphere still rests at Hertz's overlap.
+  // Under 1 g the same contact allows the cap, 0.2 T_R.
+  for (double g : {9.81, 9.81e4}) {
+    MaterialTable mt({glass(0.5, 0.45)});
+    const double radius = 2e-3;
+    std::vector<Wall> walls{{"floor", {0, 0, 0}, {0, 0, 1}, 0}};
+    EngineSettings s;
+    s.gravity = {0, 0, -g};
+    s.expected_speed = 0.01;
+    s.adaptive_dt = true;
+    Engine en(mt, walls, {{{0, 0, radius}, {}, {}, radius, 0}}, s);
+    en.advance_to(0.02);
+    EXPECT_EQ(en.time(), 0.02);
+    const double kn = 4.0 / 3.0 * mt.pair(0, 0).effective_modulus * std::sqrt(radius);
+    const double expected = std::pow(en.mass(0) * g / kn, 2.0 / 3.0);
+    EXPECT_NEAR((radius - en.position(0).z) / expected, 1.0, 1e-3) << "g = " << g;
+    const Material& m = mt.material(0);
+    const double cap =
+        0.2 * rayleigh_time(radius, m.density, m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio)),
+                            m.poisson_ratio);
+    if (g < 10.0)
+      EXPECT_DOUBLE_EQ(en.dt(), cap);
+    else
+      EXPECT_LT(en.dt(), 0.9 * cap);
+  }
+}
+
+TEST(AdaptiveStep, AdvanceToLandsOnTheGridAndAFixedStepKeepsItsCount) {
+  EngineSettings s;
+  s.expected_speed = 1.0;
+  const Engine start(MaterialTable({glass()}), testing::closed_box(0.025), gas(5, 0.025, 1.0, 3),
+                     s);
+  Engine fixed = start;
+  const long per = std::lround(1e-5 / fixed.dt());
+  for (int k = 1; k <= 20; ++k) fixed.advance_to(k * 1e-5);
+  EXPECT_EQ(fixed.steps(), 20 * per);
+  EXPECT_EQ(fixed.time(), 20 * 1e-5);
+
+  s.adaptive_dt = true;
+  Engine adaptive(MaterialTable({glass()}), testing::closed_box(0.025), gas(5, 0.025, 1.0, 3), s);
+  for (int k = 1; k <= 20; ++k) {
+    adaptive.advance_to(k * 1e-5);
+    ASSERT_EQ(adaptive.time(), k * 1e-5);
+  }
+  EXPECT_LE(adaptive.smallest_step(), adaptive.largest_step());
+  EXPECT_GT(adaptive.steps(), 20);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -386,8 +437,9 @@ TEST(Determinism, RunFusesStepsWithoutChangingABit) {
 }
 
 TEST(ThreadsDeterminism, PouringIsBitwiseRepeatableAcrossThreadCounts) {
-  auto pour = [](int threads) {
+  auto pour = [](int threads, bool adaptive = false) {
     EngineSettings s;
+    s.adaptive_dt = adaptive;
     s.expected_speed = 0.5;
     s.threads = threads;
     s.min_particles_per_thread = 1;
@@ -397,6 +449,7 @@ TEST(ThreadsDeterminism, PouringIsBitwiseRepeatableAcrossThreadCounts) {
     return en.particle_specs();
   };
   EXPECT_TRUE(same_bits(pour(1), pour(2)));
+  EXPECT_TRUE(same_bits(pour(1, true), pour(2, true))) << "with the adaptive step";
 }
 
 }  // namespace
@@ -406,29 +459,43 @@ namespace gi::dem {
 namespace {
 
 TEST(ThreadsCheckpoint, ASavedAndLoadedEngineContinuesBitForBitOnAnotherThreadCount) {
-  EngineSettings s;
-  s.expected_speed = 0.5;
-  s.threads = 1;
-  s.min_particles_per_thread = 1;
-  s.sleep.enabled = true;
-  const Engine start(MaterialTable({glass()}), testing::open_box(0.04, 0.04),
-                     testing::lattice_grains(0.04, 0.04, 5, 1.6e-3, 2.4e-3, 13), s);
-  Engine straight = start;
-  straight.run(4000);
+  for (bool adaptive : {false, true}) {
+    EngineSettings s;
+    s.adaptive_dt = adaptive;
+    s.expected_speed = 0.5;
+    s.threads = 1;
+    s.min_particles_per_thread = 1;
+    s.sleep.enabled = true;
+    const Engine start(MaterialTable({glass()}), testing::open_box(0.04, 0.04),
+                       testing::lattice_grains(0.04, 0.04, 5, 1.6e-3, 2.4e-3, 13), s);
+    Engine straight = start;
+    straight.run(4000);
 
-  Engine first = start;
-  first.run(1500);
-  std::stringstream blob;
-  first.save(blob);
-  Engine resumed = Engine::load(blob);
-  resumed.set_threads(2);  // a resumed run may use another thread count
-  resumed.run(2500);
-  EXPECT_EQ(resumed.steps(), straight.steps());
-  EXPECT_EQ(resumed.time(), straight.time());
-  EXPECT_TRUE(same_bits(resumed.particle_specs(), straight.particle_specs()));
+    Engine first = start;
+    first.run(1500);
+    if (adaptive) {  // and on a sampling grid, as dem_run drives it
+      Engine a = start, b = start;
+      for (int k = 1; k <= 40; ++k) a.advance_to(k * 2e-5);
+      for (int k = 1; k <= 15; ++k) b.advance_to(k * 2e-5);
+      std::stringstream saved;
+      b.save(saved);
+      Engine c = Engine::load(saved);
+      for (int k = 16; k <= 40; ++k) c.advance_to(k * 2e-5);
+      EXPECT_EQ(a.steps(), c.steps());
+      EXPECT_TRUE(same_bits(a.particle_specs(), c.particle_specs())) << "advance_to";
+    }
+    std::stringstream blob;
+    first.save(blob);
+    Engine resumed = Engine::load(blob);
+    resumed.set_threads(2);  // a resumed run may use another thread count
+    resumed.run(2500);
+    EXPECT_EQ(resumed.steps(), straight.steps());
+    EXPECT_EQ(resumed.time(), straight.time());
+    EXPECT_TRUE(same_bits(resumed.particle_specs(), straight.particle_specs()));
 
-  std::stringstream truncated(blob.str().substr(0, 100));
-  EXPECT_THROW(Engine::load(truncated), std::runtime_error);
+    std::stringstream truncated(blob.str().substr(0, 100));
+    EXPECT_THROW(Engine::load(truncated), std::runtime_error);
+  }
 }
 
 }  // namespace

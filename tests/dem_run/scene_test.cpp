@@ -66,6 +66,11 @@ TEST(Scene, DefaultsAndOverrides) {
   EXPECT_DOUBLE_EQ(s.run.stop_ratio, 1e-3);
   EXPECT_DOUBLE_EQ(s.output.force_window, 25e-6);
   EXPECT_NE(s.text.find("0.02"), std::string::npos) << "the stored scene carries the override";
+  EXPECT_FALSE(s.run.adaptive_dt);
+  const Scene a = parse_scene(kBase, "scene.toml", {"run.dt=\"adaptive\""});
+  EXPECT_TRUE(a.run.adaptive_dt);
+  EXPECT_EQ(a.run.dt, 0.0);  // the first step is the automatic one
+  EXPECT_TRUE(a.engine_settings(5.0, 1).adaptive_dt);
 }
 
 TEST(Scene, RejectsEachKindOfBadInput) {
@@ -83,6 +88,7 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"materials.glass.restitution=0.0"}, "materials.glass.restitution"},  // e = 0
       {{"projectile.diameter=0.05"}, "narrower than the container"},         // wider than the box
       {{"run.dt=1e-5"}, "stability limit"},                                  // above the limit
+      {{"run.dt=\"adaptiv\""}, "\"auto\", \"adaptive\" or a positive"},      // unknown word
       {{"projectile.material=\"steel\""}, "projectile.material"},            // undefined material
       {{"projectile.speeds=[1.0, -2.0]"}, "projectile.speeds"},              // negative speed
       {{"bed.height=0.03"}, "exactly one of grains"},  // both grains and height

@@ -242,6 +242,19 @@ TEST(ThreadsDemRunLibrary, AWholeImpactIsBitwiseIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(one.v, two.v);
   EXPECT_EQ(one.F, two.F);
   EXPECT_GT(one.z.back(), 1e-4);
+
+  // The adaptive step: the same bits on both thread counts too, and samples on the trace grid.
+  scene.run.adaptive_dt = true;
+  const dem_run::ImpactResult a1 = dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 1, {});
+  const dem_run::ImpactResult a2 = dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 2, {});
+  EXPECT_EQ(a1.z, a2.z);
+  EXPECT_EQ(a1.F, a2.F);
+  EXPECT_EQ(a1.dt_mode, "adaptive");
+  EXPECT_LE(a1.dt_min, a1.dt);
+  EXPECT_LE(a1.dt, a1.dt_max);
+  for (std::size_t k = 0; k < a1.t.size(); ++k)
+    ASSERT_EQ(a1.t[k], static_cast<double>(k) * scene.output.trace_interval) << k;
+  EXPECT_NEAR(a1.z.back() / one.z.back(), 1.0, 0.05);
 }
 
 }  // namespace
@@ -253,30 +266,39 @@ namespace {
 class ThreadsDemRun : public DemRun {};
 
 TEST_F(ThreadsDemRun, AnInterruptedAndResumedImpactEqualsAnUninterruptedOne) {
-  const std::string common =
-      " small -q --set bed.grains=300 --set run.t_max=0.004 --set run.min_particles_per_thread=1";
-  const auto straight = run_tool(quoted(tool) + common + " -j 1 -o " + quoted(dir_ / "a"));
-  ASSERT_EQ(straight.status, 0) << straight.err;
-  // Same bed for the interrupted run on two threads; stop at 1.5 ms, then resume on one.
-  std::filesystem::create_directories(dir_ / "b");
-  std::filesystem::copy_file(dir_ / "a" / "bed.h5", dir_ / "b" / "bed.h5");
-  const auto first =
-      run_tool(quoted(tool) + common + " -j 2 --stop-at 0.0015 -o " + quoted(dir_ / "b"));
-  ASSERT_EQ(first.status, 0) << first.err;
-  EXPECT_NE(first.out.find("interrupted"), std::string::npos) << first.out;
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "impact-v2.h5"))
-      << "no file that looks finished";
-  ASSERT_TRUE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
-  const auto second = run_tool(quoted(tool) + common + " --resume -j 1 -o " + quoted(dir_ / "b"));
-  ASSERT_EQ(second.status, 0) << second.err;
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
-  auto fa = io::hdf5::open_read((dir_ / "a" / "impact-v2.h5").string());
-  auto fb = io::hdf5::open_read((dir_ / "b" / "impact-v2.h5").string());
-  ASSERT_TRUE(fa && fb);
-  for (const char* name : {"trace/t", "trace/z", "trace/v", "trace/F", "trace/contacts"})
-    EXPECT_EQ(io::hdf5::read_vector(fa, name), io::hdf5::read_vector(fb, name)) << name;
-  EXPECT_EQ(io::hdf5::read_double_attribute(fa, "depth"),
-            io::hdf5::read_double_attribute(fb, "depth"));
+  for (const std::string step : {"", " --set 'run.dt=\"adaptive\"'"}) {
+    SCOPED_TRACE("step:" + step);
+    std::filesystem::remove_all(dir_ / "a");
+    std::filesystem::remove_all(dir_ / "b");
+    const std::string common =
+        " small -q --set bed.grains=300 --set run.t_max=0.004 --set "
+        "run.min_particles_per_thread=1" +
+        step;
+    const auto straight = run_tool(quoted(tool) + common + " -j 1 -o " + quoted(dir_ / "a"));
+    ASSERT_EQ(straight.status, 0) << straight.err;
+    // Same bed for the interrupted run on two threads; stop at 1.5 ms, then resume on one.
+    std::filesystem::create_directories(dir_ / "b");
+    std::filesystem::copy_file(dir_ / "a" / "bed.h5", dir_ / "b" / "bed.h5");
+    const auto first =
+        run_tool(quoted(tool) + common + " -j 2 --stop-at 0.0015 -o " + quoted(dir_ / "b"));
+    ASSERT_EQ(first.status, 0) << first.err;
+    EXPECT_NE(first.out.find("interrupted"), std::string::npos) << first.out;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "impact-v2.h5"))
+        << "no file that looks finished";
+    ASSERT_TRUE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
+    const auto second = run_tool(quoted(tool) + common + " --resume -j 1 -o " + quoted(dir_ / "b"));
+    ASSERT_EQ(second.status, 0) << second.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
+    auto fa = io::hdf5::open_read((dir_ / "a" / "impact-v2.h5").string());
+    auto fb = io::hdf5::open_read((dir_ / "b" / "impact-v2.h5").string());
+    ASSERT_TRUE(fa && fb);
+    for (const char* name : {"trace/t", "trace/z", "trace/v", "trace/F", "trace/contacts"})
+      EXPECT_EQ(io::hdf5::read_vector(fa, name), io::hdf5::read_vector(fb, name)) << name;
+    EXPECT_EQ(io::hdf5::read_double_attribute(fa, "depth"),
+              io::hdf5::read_double_attribute(fb, "depth"));
+    EXPECT_EQ(io::hdf5::read_double_attribute(fa, "steps"),
+              io::hdf5::read_double_attribute(fb, "steps"));
+  }
 }
 
 }  // namespace
