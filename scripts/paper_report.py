@@ -185,37 +185,39 @@ def save(fig, out, name):
     return os.path.join("figures", name)
 
 
+def bed_stats(bed_path, reference=None):
+    """The bed's statistics: from its HDF5 file, else from the committed summary's bed (a
+    results folder of an earlier session); None when neither has them."""
+    if os.path.exists(bed_path):
+        with h5py.File(bed_path, "r") as f:
+            return {"coordination_histogram": f["coordination_histogram"][:].tolist(),
+                    "packing_fraction": float(attr(f, "packing_fraction")),
+                    "packing_fraction_error": float(attr(f, "packing_fraction_error", 0.0)),
+                    "coordination_mean": float(attr(f, "coordination_mean")),
+                    "height": float(attr(f, "height")), "grains": int(attr(f, "grains")),
+                    "settle_time": float(attr(f, "settle_time", math.nan)),
+                    "note": attr(f, "softening_note", ""), "scene": attr(f, "scene", "")}
+    if not reference:
+        return None
+    try:
+        with open(os.path.join(reference, "summary.json")) as fh:
+            kept = json.load(fh).get("bed")
+    except (OSError, ValueError):
+        return None
+    return kept if kept and "coordination_histogram" in kept else None
+
+
 def fig1_bed(bed_path, out, summary, lines, reference=None):
     lines.append("## Fig. 1: the bed\n")
-    kept = None  # the committed summary's bed, when this results folder has none
-    if not os.path.exists(bed_path) and reference:
-        try:
-            with open(os.path.join(reference, "summary.json")) as fh:
-                kept = json.load(fh).get("bed")
-        except (OSError, ValueError):
-            kept = None
-        if kept and "coordination_histogram" not in kept:
-            kept = None
-    if kept:
-        hist = np.asarray(kept["coordination_histogram"], dtype=float)
-        packing, packing_err = kept["packing_fraction"], kept.get("packing_fraction_error", 0.0)
-        mean, height, grains = kept["coordination_mean"], kept["height"], kept["grains"]
-        settle, scene = kept.get("settle_time", math.nan), ""
-        note = kept.get("note", "")
-    elif not os.path.exists(bed_path):
+    stats = bed_stats(bed_path, reference)
+    if stats is None:
         lines.append("*(no bed yet: run `scripts/reproduce-paper --parts bed`)*\n")
         return None
-    else:
-        with h5py.File(bed_path, "r") as f:
-            hist = f["coordination_histogram"][:].astype(float)
-            packing = float(attr(f, "packing_fraction"))
-            packing_err = float(attr(f, "packing_fraction_error", 0.0))
-            mean = float(attr(f, "coordination_mean"))
-            height = float(attr(f, "height"))
-            grains = int(attr(f, "grains"))
-            settle = float(attr(f, "settle_time", math.nan))
-            note = attr(f, "softening_note", "")
-            scene = attr(f, "scene", "")
+    hist = np.asarray(stats["coordination_histogram"], dtype=float)
+    packing, packing_err = stats["packing_fraction"], stats.get("packing_fraction_error", 0.0)
+    mean, height, grains = stats["coordination_mean"], stats["height"], stats["grains"]
+    settle, note = stats.get("settle_time", math.nan), stats.get("note", "")
+    scene = stats.get("scene", "")
     n = np.arange(len(hist))
     p = hist / hist.sum()
     sd = math.sqrt(float((p * (n - mean) ** 2).sum()))
