@@ -251,7 +251,7 @@ def fig1_bed(bed_path, out, summary, lines, reference=None):
         f"{rel(mean, PAPER['coordination_mean']):+.1%} |",
         "",
         f"Deposition: {note or 'see the bed file'}; simulated settling time {settle:.3f} s"
-        + (" (from the committed summary: the bed file is not in this results folder)" if kept
+        + (" (from the committed summary: the bed file is not in this results folder)" if not os.path.exists(bed_path)
            else "") + ".\n",
     ]
     return scene
