@@ -236,7 +236,8 @@ struct Engine::State {
   // can touch anything before the next rebuild, so only their speeds set the adaptive step (a
   // grain in free flight, splashed high above the bed, does not).
   std::vector<std::uint8_t> near;
-  void mark_near() {
+  void mark_near() {  // (only the adaptive step reads them)
+    if (!settings.adaptive_dt) return;
     near.resize(n());
     for (std::size_t p = 0; p < n(); ++p)
       near[p] = inc_start[p + 1] > inc_start[p] || wc_start[p + 1] > wc_start[p];
@@ -339,14 +340,21 @@ namespace {
 struct RadiusExtremes {
   std::vector<double> rmin, rmax;
 };
-RadiusExtremes radius_extremes(int materials, const std::vector<ParticleSpec>& particles) {
+// Over n spheres, the i-th of radius radius(i) and material material(i).
+RadiusExtremes radius_extremes(int materials, std::size_t n, auto radius, auto material) {
   RadiusExtremes x{std::vector<double>(materials, std::numeric_limits<double>::infinity()),
                    std::vector<double>(materials, 0.0)};
-  for (const ParticleSpec& p : particles) {
-    x.rmin[p.material] = std::min(x.rmin[p.material], p.radius);
-    x.rmax[p.material] = std::max(x.rmax[p.material], p.radius);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int m = material(i);
+    x.rmin[m] = std::min(x.rmin[m], radius(i));
+    x.rmax[m] = std::max(x.rmax[m], radius(i));
   }
   return x;
+}
+RadiusExtremes radius_extremes(int materials, const std::vector<ParticleSpec>& particles) {
+  return radius_extremes(
+      materials, particles.size(), [&](std::size_t i) { return particles[i].radius; },
+      [&](std::size_t i) { return particles[i].material; });
 }
 
 // The extremes over every pair of sphere sizes (both extremes of each material) and every
@@ -417,13 +425,9 @@ double Engine::automatic_time_step(const MaterialTable& materials, const std::ve
 }
 
 void Engine::State::init_adaptive() {
-  RadiusExtremes ext{
-      std::vector<double>(materials.count(), std::numeric_limits<double>::infinity()),
-      std::vector<double>(materials.count(), 0.0)};
-  for (std::size_t p = 0; p < n(); ++p) {
-    ext.rmin[mat[p]] = std::min(ext.rmin[mat[p]], r[p]);
-    ext.rmax[mat[p]] = std::max(ext.rmax[mat[p]], r[p]);
-  }
+  const RadiusExtremes ext = radius_extremes(
+      materials.count(), n(), [&](std::size_t p) { return r[p]; },
+      [&](std::size_t p) { return mat[p]; });
   const ContactExtremes c = contact_extremes(materials, walls, ext, 1.0);
   contact_time_unit = c.contact_time;
   overlap_speed = c.overlap_speed;
@@ -791,6 +795,7 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
   std::size_t worst = wc_wall.size();
   std::size_t bad = np;
   const double next_half = 0.5 * next_h;
+  const bool adaptive = settings.adaptive_dt;
   double vmax2 = 0.0, vnear2 = 0.0;
   double xi_max = 0.0;
   // Cut after every rebuild (which clears them), a load, or a change of thread count.
@@ -846,7 +851,7 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
           x[p] += v[p] * next_h;
           const double v2 = norm2(v[p]);
           vmax2 = std::max(vmax2, v2);
-          if (near[p]) vnear2 = std::max(vnear2, v2);
+          if (adaptive && near[p]) vnear2 = std::max(vnear2, v2);
         }
         if (!(is_finite(v[p]) && is_finite(w[p]) && is_finite(x[p])) && p < my_bad) my_bad = p;
       }
@@ -953,6 +958,7 @@ void Engine::State::step(bool fuse_next) {
   fuse_next = fuse_next && !settings.sleep.enabled && !checks_energy;
   if (settings.sleep.enabled) sleep_update();
 
+  const bool adaptive = settings.adaptive_dt;
   double vmax2 = ahead_vmax2, vnear2 = ahead_vnear2;
   if (!drifted_ahead) {
     const auto t0 = Clock::now();
@@ -966,7 +972,7 @@ void Engine::State::step(bool fuse_next) {
         x[p] += v[p] * h;
         const double v2 = norm2(v[p]);
         vmax2 = std::max(vmax2, v2);
-        if (near[p]) vnear2 = std::max(vnear2, v2);
+        if (adaptive && near[p]) vnear2 = std::max(vnear2, v2);
       }
     times.integration += seconds_since(t0);
   }
