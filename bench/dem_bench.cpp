@@ -2,12 +2,13 @@
 // a 10 cm box) with a 20 mm projectile at 5 m/s, dt = 1e-7 s: particle-steps per second on 1 and
 // 2 threads, with and without sleeping, and the time per phase.
 //
-// Usage: dem_bench [bed.txt] [--steps N] [--relax N] [--quiet N] [--repeats N]
+// Usage: dem_bench [bed.txt] [--steps N] [--relax N] [--quiet N] [--repeats N]  (--help)
 #include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,19 +23,33 @@ int main(int argc, char** argv) {
   std::string bed = GI_SHARED_DATA "/s1-bed.txt";
   long steps = 2000, relax = 20000, quiet = 500;
   int repeats = 3;
-  for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--steps") && a + 1 < argc)
-      steps = std::stol(argv[++a]);
-    else if (!std::strcmp(argv[a], "--quiet") && a + 1 < argc)
-      quiet = std::stol(argv[++a]);
-    else if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc)
-      repeats = std::stoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--relax") && a + 1 < argc)
-      relax = std::stol(argv[++a]);
-    else
-      bed = argv[a];
+  CLI::App app{
+      "DEM engine throughput on a settled bed (default: the shared S1 bed, 8000 grains, 10 cm "
+      "box) with a 20 mm projectile at 5 m/s, dt = 1e-7 s: particle-steps per second on 1 and 2 "
+      "threads, sleeping off and on, and the time per phase (a Markdown table on stdout)."};
+  app.add_option("bed", bed, "bed as text, `x y z radius` per line in metres")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--steps", steps, "steps per timed segment")
+      ->check(CLI::Range(1L, 1000000000L))
+      ->capture_default_str();
+  app.add_option("--relax", relax, "calming steps before the runs")
+      ->check(CLI::Range(0L, 1000000000L))
+      ->capture_default_str();
+  app.add_option("--quiet", quiet, "steps of standing bed before each run")
+      ->check(CLI::Range(0L, 1000000000L))
+      ->capture_default_str();
+  app.add_option("--repeats", repeats, "timed segments per row (the best is kept)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  std::vector<gi::io::BedGrain> grains;
+  try {
+    grains = gi::io::read_bed_text(bed);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "dem_bench: {}\n", e.what());
+    return 1;
   }
-  const auto grains = gi::io::read_bed_text(bed);
   Material glass{"glass", 1520.0, 6.47e10, 0.3, 0.45, 0.99};
   const std::vector<Wall> walls{{"floor", {0, 0, 0}, {0, 0, 1}, 0},
                                 {"x-", {0, 0, 0}, {1, 0, 0}, 0},

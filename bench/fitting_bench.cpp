@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +21,16 @@
 using namespace gi;
 
 int main(int argc, char** argv) {
+  std::string trace_dir;
+  CLI::App app{
+      "Calibration cost against parameter error: each route and algorithm of poncelet_fit on a "
+      "5000-sample synthetic trace (two-regime h, linear f), clean and noisy; a Markdown table "
+      "on stdout."};
+  app.add_option("--write-traces", trace_dir,
+                 "only write the two traces as DIR/clean.csv and DIR/noisy.csv (for "
+                 "bench/scipy_fit.py) and stop")
+      ->check(CLI::ExistingDirectory);
+  CLI11_PARSE(app, argc, argv);
   const std::vector<double> truth = {1.6, 0.55, 0.012, 60.0};
   const fitting::ModelFamily family("two-regime", "linear");
   const auto model = family.model(truth, 0.0509, 9.81);
@@ -32,8 +44,8 @@ int main(int argc, char** argv) {
        fitting::synthesize_trace(
            model, 3.0,
            {.samples = 5000, .noise_z = 2e-5, .noise_v = 2e-3, .noise_F = 5e-3, .seed = 1})}};
-  if (argc == 3 && std::string(argv[1]) == "--write-traces") {
-    for (const auto& c : traces) io::write_trace_csv(std::string(argv[2]) + "/" + c.name + ".csv", c.trace);
+  if (!trace_dir.empty()) {
+    for (const auto& c : traces) io::write_trace_csv(trace_dir + "/" + c.name + ".csv", c.trace);
     return 0;
   }
   struct Setup {

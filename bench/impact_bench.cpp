@@ -7,9 +7,10 @@
 //   ref, auto, double, sleep, adaptive; default all), the errors being against the first run.
 #include <fmt/core.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -38,15 +39,38 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool full = false;
   std::string picked = "ref,auto,double,sleep,adaptive";
-  for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--bed") && a + 1 < argc)
-      bed_file = argv[++a];
-    else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc)
-      threads = std::stoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--full"))
-      full = true;
-    else if (!std::strcmp(argv[a], "--cases") && a + 1 < argc)
-      picked = "," + std::string(argv[++a]) + ",";
+  std::string chosen = picked;
+  CLI::App app{
+      "The cost and the error of dem_run's shortcuts on the s1 scene (5 m/s impact): the time "
+      "step over the first millisecond against the paper's 6e-9 s, and with --full whole impacts "
+      "to rest (sleeping on and off, half and double the step, the adaptive step); a Markdown "
+      "table on stdout."};
+  app.add_option("--bed", bed_file, "s1 bed (HDF5); prepared and written there when missing")
+      ->capture_default_str();
+  app.add_option("--threads", threads, "threads per run")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_flag("--full", full, "also the whole impacts to rest (tens of minutes)");
+  app.add_option("--cases", chosen,
+                 "with --full, only these runs to rest (comma-separated, of "
+                 "ref,auto,double,sleep,adaptive; errors are against the first)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  {
+    const std::string known = ",ref,auto,double,sleep,adaptive,";
+    std::string item;
+    for (std::size_t i = 0; i <= chosen.size(); ++i)
+      if (i == chosen.size() || chosen[i] == ',') {
+        if (known.find("," + item + ",") == std::string::npos) {
+          fmt::print(stderr, "impact_bench: --cases: unknown run '{}' (expected some of {})\n",
+                     item, known.substr(1, known.size() - 2));
+          return 1;
+        }
+        item.clear();
+      } else {
+        item += chosen[i];
+      }
+    if (chosen != picked) picked = "," + chosen + ",";
   }
   Scene scene = load_scene("s1");
   Bed bed;

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -47,7 +49,12 @@ PonceletModel paper_like(std::string_view h_form, std::string_view f_form) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Work-precision of the Poncelet solvers: CVODE Adams and BDF over rtol 1e-3 ... 1e-12 "
+      "against the exact depth-space path (error in depth and stopping time, time per "
+      "trajectory), and the time per exact query of every form combination; Markdown on stdout."};
+  CLI11_PARSE(app, argc, argv);
   const std::vector<double> speeds = {1.0, 2.0, 5.0, 10.0};
   const auto model = paper_like("two-regime", "linear");
   const DepthSpaceSolver exact;

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -221,6 +222,8 @@ struct Engine::State {
   void cut_blocks();
   void permute(const std::vector<std::uint32_t>& order);
   void pair_forces();
+  template <bool Sleep>
+  void pair_pass();
   // Sums boundary particles' pairs, adds wall contacts and (kick) the second half kick; returns
   // the first particle with a non-finite state, or n().
   // Contact sums, walls and the closing half kick of every awake particle. With drift_next,
@@ -678,6 +681,18 @@ void Engine::State::fail_overlap(std::size_t k, bool wall) const {
 }
 
 void Engine::State::pair_forces() {
+  if (settings.sleep.enabled)
+    pair_pass<true>();
+  else
+    pair_pass<false>();
+}
+
+// Sleep: sleeping is on, so some grains may be asleep (frozen pairs, wake marks, every pair's
+// record kept). Off, every grain is awake and the pass reads no sleep state at all. The loops
+// work on raw pointers held in locals: the one-byte stores of the wake marks may alias anything,
+// which otherwise makes the compiler reload every array's address for every pair.
+template <bool Sleep>
+void Engine::State::pair_pass() {
   const auto t0 = Clock::now();
   const std::size_t P = pi.size();
   const bool fr = friction;
@@ -685,14 +700,29 @@ void Engine::State::pair_forces() {
   const double h = dt;
   const double limit = settings.guard.max_overlap;
   const bool stale = records_stale;
-  const bool record_all = settings.sleep.enabled;
   records_stale = false;
-  const bool skip_frozen = record_all && !stale;
-  if (record_all && chunks_dirty) count_chunks();
+  const bool skip_frozen = Sleep && !stale;
+  if (Sleep && chunks_dirty) count_chunks();
   if (batches.size() < static_cast<std::size_t>(blocks))
     batches.resize(static_cast<std::size_t>(blocks));
   std::size_t worst = P;  // first pair (lowest index) over the overlap guard
   double xi_max = 0.0;
+  const std::uint32_t* const PI = pi.data();
+  const std::uint32_t* const PJ = pj.data();
+  const Vec3* const X = x.data();
+  const Vec3* const V = v.data();
+  const Vec3* const W = w.data();
+  const double* const R = r.data();
+  const std::uint8_t* const AWAKE = awake.data();
+  const int* const OWNER = owner.data();
+  const ContactConstants* const PC = pc.data();
+  Vec3* const SHEAR = pshear.data();
+  double* const OVERLAP = poverlap.data();
+  double* const NORMAL = pnormal.data();
+  Vec3* const FORCE = pforce.data();
+  Vec3* const CROSS = pcross.data();
+  Vec3* const F = f.data();
+  Vec3* const TQ = tq.data();
 #pragma omp parallel num_threads(blocks) reduction(max : xi_max)
   {
     std::size_t my_worst = P;
@@ -702,7 +732,7 @@ void Engine::State::pair_forces() {
       // Sleeping particles keep the force they fell asleep with (their first half kick on
       // waking), untouched here, so it cannot depend on where the blocks are cut.
       for (std::uint32_t p : block_owned[blk])
-        if (awake[p]) f[p] = {}, tq[p] = {};
+        if (!Sleep || AWAKE[p]) F[p] = {}, TQ[p] = {};
       // Two passes over chunks of the block's pairs: the first finds the touching ones without
       // a branch on the outcome (whether a neighbour pair touches is a coin toss the branch
       // predictor loses, and each miss stalls the long dependent chain of a contact), the
@@ -717,20 +747,25 @@ void Engine::State::pair_forces() {
         if (skip_frozen && chunk_awake[k0 / kPairChunk] == 0) continue;
         std::size_t nt = 0;
         for (std::size_t k = k0; k < k1; ++k) {
-          const std::uint32_t a = pi[k], b = pj[k];
+          const std::uint32_t a = PI[k], b = PJ[k];
           // Bitwise, not short-circuit, so that the only branch is the rarely taken reset.
-          const bool live = stale | (awake[a] | awake[b]);  // both asleep: frozen contact
-          const double sum = r[a] + r[b];
-          const Vec3 d = x[a] - x[b];
+          const bool live = !Sleep || (stale | (AWAKE[a] | AWAKE[b]));  // both asleep: frozen
+          const double sum = R[a] + R[b];
+          const Vec3 d = X[a] - X[b];
           const double dist2 = norm2(d);
           const bool close = dist2 < sum * sum;
           const bool touch = live & close;
           touching[nt] = static_cast<std::uint32_t>(k);
           separation[nt] = d, separation2[nt] = dist2;
           nt += touch;
-          if (live & !close & (poverlap[k] != 0.0)) {  // just separated: forget the contact
-            poverlap[k] = 0.0, pnormal[k] = 0.0, pshear[k] = {};
-            if (record_all) mark_touched(a, b);
+          // Just separated: forget the contact. One branch, rarely taken: a live, apart pair
+          // that still holds a record. Written on the overlap's bits (sign dropped), because
+          // with `&` of the comparisons the compiler splits it into a branch per term, the first
+          // of them (has a record: touching) a coin toss.
+          const std::uint64_t apart = std::uint64_t{0} - static_cast<std::uint64_t>(live & !close);
+          if (((std::bit_cast<std::uint64_t>(OVERLAP[k]) << 1) & apart) != 0) {
+            OVERLAP[k] = 0.0, NORMAL[k] = 0.0, SHEAR[k] = {};
+            if constexpr (Sleep) mark_touched(a, b);
           }
         }
         // The touching pairs in batches: staged, computed together (contact_batch.hpp, the
@@ -739,36 +774,37 @@ void Engine::State::pair_forces() {
           const std::size_t nb = std::min(kContactBatch, nt - t0);
           for (std::size_t i = 0; i < nb; ++i) {
             const std::size_t k = touching[t0 + i];
-            const std::uint32_t a = pi[k], b = pj[k];
+            const std::uint32_t a = PI[k], b = PJ[k];
             const Vec3& d = separation[t0 + i];
             batch.dx[i] = d.x, batch.dy[i] = d.y, batch.dz[i] = d.z;
             batch.d2[i] = separation2[t0 + i];
-            batch.ra[i] = r[a], batch.rb[i] = r[b];
-            const Vec3 dv = v[a] - v[b];
+            batch.ra[i] = R[a], batch.rb[i] = R[b];
+            const Vec3 dv = V[a] - V[b];
             batch.dvx[i] = dv.x, batch.dvy[i] = dv.y, batch.dvz[i] = dv.z;
-            batch.wax[i] = w[a].x, batch.way[i] = w[a].y, batch.waz[i] = w[a].z;
-            batch.wbx[i] = w[b].x, batch.wby[i] = w[b].y, batch.wbz[i] = w[b].z;
-            const ContactConstants& c = pc[k];
+            batch.wax[i] = W[a].x, batch.way[i] = W[a].y, batch.waz[i] = W[a].z;
+            batch.wbx[i] = W[b].x, batch.wby[i] = W[b].y, batch.wbz[i] = W[b].z;
+            const ContactConstants& c = PC[k];
             batch.kn[i] = c.kn, batch.eta[i] = c.eta, batch.kt[i] = c.kt, batch.mu[i] = c.mu;
-            batch.sx[i] = pshear[k].x, batch.sy[i] = pshear[k].y, batch.sz[i] = pshear[k].z;
+            batch.sx[i] = SHEAR[k].x, batch.sy[i] = SHEAR[k].y, batch.sz[i] = SHEAR[k].z;
           }
           hertz_mindlin_batch(batch, nb, h, fr, lammps_cap);
           for (std::size_t i = 0; i < nb; ++i) {
             const std::size_t k = touching[t0 + i];
-            const std::uint32_t a = pi[k], b = pj[k];
+            const std::uint32_t a = PI[k], b = PJ[k];
             const double xi = batch.xi[i];
             const double half = 0.5 * xi;
             const Vec3 force{batch.fx[i], batch.fy[i], batch.fz[i]};
             const Vec3 n_cross_ft{batch.cx[i], batch.cy[i], batch.cz[i]};
-            if (fr) pshear[k] = {batch.sx[i], batch.sy[i], batch.sz[i]};
-            poverlap[k] = xi, pnormal[k] = batch.normal[i];
-            const bool own_a = owner[a] == blk && awake[a], own_b = owner[b] == blk && awake[b];
-            if (own_a) f[a] += force, tq[a] -= n_cross_ft * (r[a] - half);
-            if (own_b) f[b] -= force, tq[b] -= n_cross_ft * (r[b] - half);
-            if (!(own_a && own_b) || record_all) pforce[k] = force, pcross[k] = n_cross_ft;
-            if (record_all) mark_touched(a, b);
+            if (fr) SHEAR[k] = {batch.sx[i], batch.sy[i], batch.sz[i]};
+            OVERLAP[k] = xi, NORMAL[k] = batch.normal[i];
+            const bool own_a = OWNER[a] == blk && (!Sleep || AWAKE[a]);
+            const bool own_b = OWNER[b] == blk && (!Sleep || AWAKE[b]);
+            if (own_a) F[a] += force, TQ[a] -= n_cross_ft * (R[a] - half);
+            if (own_b) F[b] -= force, TQ[b] -= n_cross_ft * (R[b] - half);
+            if (Sleep || !(own_a && own_b)) FORCE[k] = force, CROSS[k] = n_cross_ft;
+            if constexpr (Sleep) mark_touched(a, b);
             xi_max = std::max(xi_max, xi);
-            if (xi > limit * std::min(r[a], r[b]) && k < my_worst) my_worst = k;
+            if (xi > limit * std::min(R[a], R[b]) && k < my_worst) my_worst = k;
           }
         }
       }
