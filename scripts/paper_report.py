@@ -484,6 +484,88 @@ def model_table(fit_json, label, lines):
     return data
 
 
+def read_holdout(out_dir, label):
+    """Rows of fit/LABEL-holdout.csv (reproduce-paper: each form fitted without each speed, then
+    predicting it), by form: {"h + f": [{"v0", "depth", "t_stop", "end"}, ...]}."""
+    path = os.path.join(out_dir, "fit", f"{label}-holdout.csv")
+    forms = {}
+    if not os.path.exists(path):
+        return forms
+    with open(path) as fh:
+        for r in csv.DictReader(fh):
+            forms.setdefault(f"{r['h']} + {r['f']}", []).append(
+                {"v0": float(r["v0"]), "depth": float(r["depth"]), "t_stop": float(r["t_stop"]),
+                 "end": r["end"]})
+    return forms
+
+
+def holdout_scores(rows, dem):
+    """Relative errors of one form's left-out predictions against the DEM (inf: did not stop)."""
+    dd, dt = [], []
+    for r in rows:
+        i = dem[r["v0"]]
+        ok = r["end"] == "stopped"
+        dd.append(abs(r["depth"] / i["depth"] - 1) if ok else math.inf)
+        dt.append(abs(r["t_stop"] / i["t_stop"] - 1) if ok else math.inf)
+    return dd, dt
+
+
+def holdout_table(out_dir, group, label, summary, lines):
+    """The predictive test: each simulated speed against each form fitted without it."""
+    dem = {i["v0"]: i for i in group}
+    forms = {k: [r for r in rows if r["v0"] in dem] for k, rows in read_holdout(out_dir, label).items()}
+    forms = {k: rows for k, rows in forms.items() if rows}
+    if not forms:
+        return None
+    bic = None
+    try:
+        with open(os.path.join(out_dir, "fit", f"{label}-model.json")) as fh:
+            m = json.load(fh)["model"]
+        bic = f"{m['h']['form']} + {m['f']['form']}"
+    except (OSError, KeyError, ValueError):
+        pass
+    scores = {k: holdout_scores(rows, dem) for k, rows in forms.items()}
+    order = sorted(scores, key=lambda k: (np.mean(scores[k][0]), np.mean(scores[k][1])))
+    best = order[0]
+    n = len(forms[best])
+    lines += [f"Predictive test ({label}, leave-one-out over {n} speeds): each speed is left out in "
+              "turn, each form is fitted to the other traces alone, and `predict_depth` predicts "
+              "the speed left out (the lowest and highest speeds are extrapolations). Best "
+              "out-of-sample form first.\n",
+              "| h + f | mean \\|Δ depth\\| | max \\|Δ depth\\| | mean \\|Δ t_stop\\| | note |",
+              "| --- | --- | --- | --- | --- |"]
+    table = {}
+    for k in order:
+        dd, dt = scores[k]
+        table[k] = {"mean_depth_error": float(np.mean(dd)), "max_depth_error": float(np.max(dd)),
+                    "mean_t_stop_error": float(np.mean(dt))}
+        missed = sum(not math.isfinite(x) for x in dd)
+        if missed:
+            cells = f"{missed} of {len(dd)} predictions do not stop (z_max or t_max) | – | –"
+        else:
+            cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {np.mean(dt):.1%}"
+        lines.append(f"| {k} | {cells} | {'lowest BIC of the joint fit' if k == bic else ''} |")
+    lines += ["", f"The best out-of-sample form, {best}, speed by speed:\n",
+              "| v0 left out (m/s) | predicted depth (mm) | DEM (mm) | difference | predicted t_stop "
+              "(ms) | DEM (ms) | difference |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in forms[best]:
+        i = dem[r["v0"]]
+        if r["end"] != "stopped":
+            lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "
+                         f"| {i['t_stop'] * 1e3:.1f} | – |")
+            continue
+        lines.append(f"| {r['v0']:g} | {r['depth'] * 1e3:.2f} | {i['depth'] * 1e3:.2f} | "
+                     f"{r['depth'] / i['depth'] - 1:+.1%} | {r['t_stop'] * 1e3:.1f} | "
+                     f"{i['t_stop'] * 1e3:.1f} | {r['t_stop'] / i['t_stop'] - 1:+.1%} |")
+    lines.append("")
+    # JSON has no infinity: a form whose prediction did not stop gets null.
+    clean = lambda x: x if math.isfinite(x) else None
+    summary.setdefault("holdout", {})[label] = {
+        "best": best, "lowest_bic": bic,
+        "forms": {k: {q: clean(x) for q, x in v.items()} for k, v in table.items()}}
+    return forms[best]
+
+
 def predictions(out_dir, group, label, summary, lines):
     path = os.path.join(out_dir, "fit", f"{label}-predicted.csv")
     if not os.path.exists(path) or not group:
@@ -492,10 +574,16 @@ def predictions(out_dir, group, label, summary, lines):
         rows = list(csv.DictReader(fh))
     v = np.array([float(r["v0"]) for r in rows])
     d = np.array([float(r["depth"]) for r in rows])
+    held_lines = []
+    held = [r for r in (holdout_table(out_dir, group, label, summary, held_lines) or [])
+            if r["end"] == "stopped"]
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
     ax.plot(v, d * 1e3, "-", label="predict_depth (best model)")
     ax.plot([i["v0"] for i in group], [i["depth"] * 1e3 for i in group], "o", mfc="none",
             label="dem_run")
+    if held:
+        ax.plot([r["v0"] for r in held], [r["depth"] * 1e3 for r in held], "x",
+                label=f"{summary['holdout'][label]['best']}, fitted without that speed")
     ax.set(xlabel="$v_0$ (m/s)", ylabel="depth (mm)", title=label)
     ax.legend(fontsize=8)
     figure = save(fig, out_dir, f"predict-{label}.png")
@@ -509,6 +597,7 @@ def predictions(out_dir, group, label, summary, lines):
     summary.setdefault("prediction_error", {})[label] = float(max(errs))
     lines.append("\n(The model is interpolated on its 0.5–20 m/s grid; speeds between and beyond "
                  "the simulated ones are in the figure.)\n")
+    lines += held_lines
 
 
 def main():

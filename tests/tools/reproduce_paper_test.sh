@@ -30,7 +30,18 @@ b = s["bed"]
 assert 0.5 < b["packing_fraction"] < 0.66 and 3 < b["coordination_mean"] < 7, b
 for k, v in s["force_coefficients"].items():
     assert math.isfinite(v), (k, v)
+# The predictive test (leave-one-out): six stopping forms scored for each size; the best one's
+# errors are finite, and no better score hides behind it.
+for label in ("D10", "D5"):
+    h = s["holdout"][label]
+    assert len(h["forms"]) == 6, h
+    best = h["forms"][h["best"]]["mean_depth_error"]
+    assert best is not None and math.isfinite(best) and best >= 0, h
+    assert all(f["mean_depth_error"] is None or f["mean_depth_error"] >= best
+               for f in h["forms"].values()), h
 PY
+grep -q "Predictive test (D10, leave-one-out over 4 speeds)" "$report" || fail "report lacks the D10 hold-out table"
+[ "$(tail -n +2 "$out/r/fit/D10-holdout.csv" | wc -l)" = 24 ] || fail "D10-holdout.csv: expected 6 forms x 4 speeds"
 [ "$(ls "$out/ref/traces" | grep -vc -- -chains)" = 7 ] || fail "reference traces"
 [ -s "$out/ref/traces/D10-v2-chains.csv" ] || fail "no force chains in the reference copy"
 # Resume: nothing left to do but the report.
