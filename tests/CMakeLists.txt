@@ -86,3 +86,18 @@ add_executable(reference_data_test tools/reference_data_test.cpp)
 target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)
 target_compile_definitions(reference_data_test PRIVATE GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(reference_data_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+
+# The benchmarks' command lines (bench/ runs them by its own command; these only check that each
+# answers --help without running, and that a bad option is refused with one line).
+foreach(bench models_bench fitting_bench dem_bench impact_bench)
+  add_test(NAME BenchHelp.${bench} COMMAND $<TARGET_FILE:${bench}> --help)
+  set_tests_properties(BenchHelp.${bench} PROPERTIES LABELS unit TIMEOUT 30
+                       PASS_REGULAR_EXPRESSION "Usage: ")
+endforeach()
+add_test(NAME BenchHelp.impact_bench_rejects_unknown_case
+         COMMAND $<TARGET_FILE:impact_bench> --cases ref,fast)
+set_tests_properties(BenchHelp.impact_bench_rejects_unknown_case PROPERTIES LABELS unit TIMEOUT 30
+                     PASS_REGULAR_EXPRESSION "--cases: unknown run 'fast' \\(expected some of")
+add_test(NAME BenchHelp.dem_bench_rejects_missing_bed COMMAND $<TARGET_FILE:dem_bench> /nonexistent/bed.txt)
+set_tests_properties(BenchHelp.dem_bench_rejects_missing_bed PROPERTIES LABELS unit TIMEOUT 30
+                     PASS_REGULAR_EXPRESSION "bed: File does not exist: /nonexistent/bed.txt")
