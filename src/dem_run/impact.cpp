@@ -261,4 +261,39 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   return r;
 }
 
+ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
+                       const std::vector<dem::SpringRecord>& springs, double v0, int threads,
+                       long probe_steps) {
+  ImpactPlan plan;
+  plan.dt_mode = scene.run.adaptive_dt ? "adaptive" : "fixed";
+  std::vector<dem::ParticleSpec> ps = grains;
+  const bool probe = !grains.empty() && probe_steps > 0;
+  if (grains.empty()) {  // no bed yet: its smallest and largest grains stand for it
+    for (double d : {scene.bed.diameter_min, scene.bed.diameter_max})
+      ps.push_back(
+          {{0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * d}, {}, {}, 0.5 * d, scene.bed_material});
+  }
+  dem::add_projectile(ps, 0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * scene.projectile.diameter,
+                      scene.projectile_material, v0, 0.0);
+  if (!probe) {
+    plan.dt = scene.run.dt > 0.0
+                  ? scene.run.dt
+                  : dem::Engine::automatic_time_step(scene.material_table(), scene.walls(), ps, v0,
+                                                     scene.run.steps_per_contact);
+  } else {
+    dem::Engine e(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
+    if (!springs.empty()) e.set_springs(springs);
+    plan.dt = e.dt();
+    e.run(std::max(1L, probe_steps / 10));  // warm-up: first touches of every array
+    const auto t0 = std::chrono::steady_clock::now();
+    e.run(probe_steps);
+    plan.seconds_per_step =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+        static_cast<double>(probe_steps);
+    plan.particles = e.size();
+  }
+  plan.steps_to_t_max = std::lround(std::ceil(scene.run.t_max / plan.dt));
+  return plan;
+}
+
 }  // namespace gi::dem_run

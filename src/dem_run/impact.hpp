@@ -72,4 +72,21 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
                         const std::function<void(const ImpactProgress&)>& progress,
                         const CheckpointOptions& checkpoint = {});
 
+// What an impact will cost, before running it (dem_run --plan): its first step (fixed, or the
+// adaptive step's first), the steps to t_max at that step (an upper bound for a fixed step: an
+// impact that comes to rest earlier stops there), and, with the bed's grains given, the wall
+// seconds per step measured on a probe of `probe_steps` steps of the impact's own engine (the
+// projectile just above the bed, the grains settled as stored). Without grains (no bed yet) the
+// step comes from the scene's grain size range and nothing is probed (seconds_per_step = 0).
+struct ImpactPlan {
+  double dt = 0.0;
+  std::string dt_mode = "fixed";
+  long steps_to_t_max = 0;
+  double seconds_per_step = 0.0;
+  std::size_t particles = 0;
+};
+ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
+                       const std::vector<dem::SpringRecord>& springs, double v0, int threads,
+                       long probe_steps);
+
 }  // namespace gi::dem_run

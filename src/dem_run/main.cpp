@@ -6,10 +6,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,6 +49,8 @@ struct Arguments {
   int ranks = 1;
   bool no_run = false;
   bool import = false;
+  bool plan = false;
+  long probe_steps = 50;
 };
 
 std::string speed_name(double v) {
@@ -61,11 +65,10 @@ bool has_suffix(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::path& dir,
-               int threads, bool chatty, std::string& bed_path) {
-  auto say = [&](const std::string& line) {
-    if (chatty) std::cerr << "\r\033[K" << line << std::flush;
-  };
+// The bed given (--bed, or the scene's bed.file), or the one this scene wrote to DIR/bed.h5
+// before; nothing when it has to be prepared. bed_path: where it is (or will be written).
+std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
+                                const std::filesystem::path& dir, std::string& bed_path) {
   std::string given = a.bed.empty() ? scene.bed.file : a.bed;
   if (!given.empty()) {
     bed_path = given;
@@ -86,10 +89,96 @@ Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::pa
       return read_bed(bed_path);
     }
   }
+  return std::nullopt;
+}
+
+Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::path& dir,
+               int threads, bool chatty, std::string& bed_path) {
+  auto say = [&](const std::string& line) {
+    if (chatty) std::cerr << "\r\033[K" << line << std::flush;
+  };
+  if (std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path)) return std::move(*bed);
   Bed bed = prepare_bed(scene, threads, say);
   if (chatty) std::cerr << "\r\033[K";
   write_bed(bed_path, bed, scene);
   return bed;
+}
+
+// Independent impacts scale perfectly side by side; threads inside one impact scale 1.5x on
+// two cores (docs/benchmarks.md) and stop paying below run.min_particles_per_thread particles
+// per thread. So: as many impacts side by side as there are cores, while there are enough
+// speeds; threads inside an impact only for the cores left over. Results are the same.
+struct ImpactLayout {
+  int side_by_side = 1, per_impact = 1;
+};
+ImpactLayout impact_layout(std::size_t particles, const Scene& scene, std::size_t speeds,
+                           int threads) {
+  const int cap = std::max(
+      1,
+      static_cast<int>(particles / static_cast<std::size_t>(scene.run.min_particles_per_thread)));
+  const int side_by_side = std::max(1, std::min(static_cast<int>(speeds), threads));
+  return {side_by_side, std::max(1, std::min(cap, threads / side_by_side))};
+}
+
+void check_speeds(const std::vector<double>& speeds) {
+  for (double v0 : speeds)
+    if (!(v0 > 0.0) || !std::isfinite(v0))
+      throw InputError("--speeds", "", fmt::format("{}", v0),
+                       "expected positive impact speeds (m/s)");
+}
+
+std::string hours(double seconds) {
+  if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
+  if (seconds < 7200.0) return fmt::format("{:.0f} min", seconds / 60.0);
+  return fmt::format("{:.1f} h", seconds / 3600.0);
+}
+
+// --plan: the time step, the steps and (with a bed) the measured cost of each impact, and nothing
+// written.
+int plan(const Arguments& a, const Scene& scene, const std::filesystem::path& dir, int threads,
+         const std::vector<double>& speeds) {
+  std::string bed_path;
+  const std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path);
+  const std::size_t particles = bed ? bed->grains.size() + 1 : 0;
+  const auto [side_by_side, per_impact] =
+      impact_layout(bed ? particles : 1, scene, speeds.size(), threads);
+  if (bed)
+    fmt::print("plan: {} on the bed {} ({} grains); {} impact(s) side by side, {} thread(s) each\n",
+               scene.name, bed_path, bed->grains.size(), side_by_side, per_impact);
+  else
+    fmt::print(
+        "plan: {}; no bed yet at {}: `dem_run {} --prepare-only` prepares it first (on the paper "
+        "bed, about 30 min on two cores), so the cost per step is not measured\n",
+        scene.name, bed_path, a.scene);
+  const std::vector<gi::dem::SpringRecord> none;
+  fmt::print("\n| v0 (m/s) | dt (s) | steps to t_max = {:g} s | s per step | wall to t_max |\n",
+             scene.run.t_max);
+  fmt::print("| --- | --- | --- | --- | --- |\n");
+  std::fflush(stdout);
+  double total = 0.0;
+  for (double v0 : speeds) {
+    const ImpactPlan p = plan_impact(
+        scene, bed ? bed->grains : std::vector<gi::dem::ParticleSpec>{},
+        bed && scene.run.restore_springs ? bed->springs : none, v0, per_impact, a.probe_steps);
+    const std::string step = p.dt_mode == "adaptive" ? fmt::format("{:.3g} (adaptive, first)", p.dt)
+                             : scene.run.dt > 0.0    ? fmt::format("{:.3g} (given)", p.dt)
+                                                     : fmt::format("{:.3g} (auto)", p.dt);
+    const double wall = p.seconds_per_step * static_cast<double>(p.steps_to_t_max);
+    total += wall;
+    fmt::print("| {:g} | {} | {} | {} | {} |\n", v0, step, p.steps_to_t_max,
+               p.seconds_per_step > 0.0 ? fmt::format("{:.3g}", p.seconds_per_step) : "–",
+               p.seconds_per_step > 0.0 ? hours(wall) : "–");
+    std::fflush(stdout);
+  }
+  if (bed)
+    fmt::print(
+        "\nIn all at most {}{}. An upper bound: an impact that comes to rest before t_max stops "
+        "there; the cost per step is from {} steps just after first contact.\n",
+        hours(total),
+        side_by_side > 1 ? fmt::format(" (side by side: about {})", hours(total / side_by_side))
+                         : std::string(),
+        a.probe_steps);
+  return 0;
 }
 
 // --engine lammps: the same scene as a LAMMPS deck per impact (or one for explicit particles),
@@ -163,6 +252,16 @@ int run(const Arguments& a) {
                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const bool chatty = !a.quiet && isatty(STDERR_FILENO);
   const std::filesystem::path dir = a.output.empty() ? scene.output.directory : a.output;
+  if (a.plan) {
+    if (scene.explicit_particles())
+      throw InputError("--plan", "", "",
+                       "expected a scene with a bed (this one lists its particles explicitly)");
+    if (a.engine != "dem")
+      throw InputError("--plan", "", "", "expected --engine dem (the plan is of this engine)");
+    const std::vector<double> speeds = a.speeds.empty() ? scene.projectile.speeds : a.speeds;
+    check_speeds(speeds);
+    return plan(a, scene, dir, threads, speeds);
+  }
   std::filesystem::create_directories(dir);
 
   if (a.engine != "dem" && a.engine != "lammps")
@@ -213,20 +312,10 @@ int run(const Arguments& a) {
       "| file |\n");
   fmt::print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   std::fflush(stdout);
-  for (double v0 : speeds)
-    if (!(v0 > 0.0))
-      throw InputError("--speeds", "", fmt::format("{}", v0),
-                       "expected positive impact speeds (m/s)");
+  check_speeds(speeds);
 
-  // Independent impacts scale perfectly side by side; threads inside one impact scale 1.5x on
-  // two cores (docs/benchmarks.md) and stop paying below run.min_particles_per_thread particles
-  // per thread. So: as many impacts side by side as there are cores, while there are enough
-  // speeds; threads inside an impact only for the cores left over. Results are the same.
-  const int cap =
-      std::max(1, static_cast<int>((bed.grains.size() + 1) /
-                                   static_cast<std::size_t>(scene.run.min_particles_per_thread)));
-  const int side_by_side = std::max(1, std::min(static_cast<int>(speeds.size()), threads));
-  const int per_impact = std::max(1, std::min(cap, threads / side_by_side));
+  const auto [side_by_side, per_impact] =
+      impact_layout(bed.grains.size() + 1, scene, speeds.size(), threads);
   std::mutex io_mutex;  // HDF5 (serial build) and the terminal are used by one impact at a time
   std::atomic<int> done{0};
   auto text = [](double v0, const ImpactProgress& p) {
@@ -363,12 +452,19 @@ int main(int argc, char** argv) {
                "with --engine lammps: write the decks and print how to run them");
   app.add_flag("--import", a.import,
                "with --engine lammps: read back the output of decks run by hand");
+  app.add_flag("--plan", a.plan,
+               "print each impact's time step, steps to t_max and (with a bed) its measured cost "
+               "per step and wall time, then stop; writes nothing, prepares no bed");
+  app.add_option("--probe-steps", a.probe_steps, "with --plan: steps timed per impact")
+      ->check(CLI::Range(1L, 1000000L))
+      ->capture_default_str();
   app.footer(
       "Examples:\n"
       "  dem_run small                      # the test scene: a small bed (~25 s), one impact\n"
       "  dem_run s1 --speeds 1,3,5 -o runs/s1\n"
       "  dem_run paper-D10 --set run.t_max=0.02\n"
       "  dem_run s1 --engine lammps --ranks 2   # the same impacts on LAMMPS (MPI)\n"
+      "  dem_run paper-D10 --bed results/paper/bed/bed.h5 --plan   # how long, before running\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
   try {
     app.parse(argc, argv);

@@ -4,8 +4,12 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "dem/time_step.hpp"
 #include "src/dem_run/bed.hpp"
@@ -126,6 +130,64 @@ TEST_F(DemRun, LogEveryWritesPlainProgressLinesWhenStderrIsAFile) {
   EXPECT_NE(logged.err.find("[v0 = 2 m/s] t ="), std::string::npos) << logged.err;
   EXPECT_EQ(logged.err.find('\r'), std::string::npos) << "plain lines, no carriage returns";
   EXPECT_EQ(logged.err.find("\033["), std::string::npos) << "no terminal escapes";
+}
+
+// The rows of a --plan table: v0 -> (dt, steps to t_max, seconds per step; 0 when "–").
+struct PlanRow {
+  double dt = 0.0;
+  long steps = 0;
+  double seconds_per_step = 0.0;
+};
+std::map<double, PlanRow> plan_rows(const std::string& out) {
+  std::map<double, PlanRow> rows;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    double v0 = 0.0, dt = 0.0;
+    long steps = 0;
+    char rest[64] = {};
+    if (std::sscanf(line.c_str(), "| %lf | %lf (%*[^)]) | %ld | %63[^|]", &v0, &dt, &steps, rest) !=
+        4)
+      continue;
+    rows[v0] = {dt, steps, std::atof(rest)};  // "–" reads as 0
+  }
+  return rows;
+}
+
+TEST_F(DemRun, PlanGivesTheHertzStepAndTheMeasuredCostWithoutWritingAnything) {
+  const std::string common = quoted(tool) + " small --set bed.grains=300 --speeds 1,4 -j 1 -o ";
+  // No bed yet: the step from the scene's grain sizes, nothing prepared, nothing written.
+  const auto first = run_tool(common + quoted(dir_ / "plan") + " --plan");
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_NE(first.out.find("no bed yet"), std::string::npos) << first.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "plan")) << "--plan writes nothing";
+  auto rows = plan_rows(first.out);
+  ASSERT_EQ(rows.size(), 2u) << first.out;
+  // The automatic step is the Hertz contact time over 50: t_c ∝ v^(-1/5), so the steps to the
+  // same t_max go as v^(1/5) (both well below the Rayleigh cap at these speeds).
+  EXPECT_NEAR(static_cast<double>(rows[4.0].steps) / static_cast<double>(rows[1.0].steps),
+              std::pow(4.0, 0.2), 1e-5);
+  EXPECT_EQ(rows[1.0].seconds_per_step, 0.0) << "no bed: nothing probed";
+  // With the bed: each step's cost measured, and the step the impact then takes.
+  ASSERT_EQ(run_tool(common + quoted(dir_ / "plan") + " -q --prepare-only").status, 0);
+  const auto second = run_tool(common + quoted(dir_ / "plan") + " --plan --probe-steps 20");
+  ASSERT_EQ(second.status, 0) << second.err;
+  rows = plan_rows(second.out);
+  ASSERT_EQ(rows.size(), 2u) << second.out;
+  for (const auto& [v0, row] : rows) {
+    EXPECT_GT(row.seconds_per_step, 0.0) << v0;
+    EXPECT_TRUE(std::isfinite(row.seconds_per_step)) << v0;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "plan" / "impact-v1.h5"));
+  const auto run = run_tool(common + quoted(dir_ / "plan") + " -q --speeds 1 --set run.t_max=2e-4");
+  ASSERT_EQ(run.status, 0) << run.err;
+  auto file = io::hdf5::open_read((dir_ / "plan" / "impact-v1.h5").string());
+  ASSERT_TRUE(file);
+  EXPECT_NEAR(io::hdf5::read_double_attribute(file, "dt") / rows[1.0].dt, 1.0, 5e-3)
+      << "the plan's step (3 digits) is the impact's";
+  // Bad input is refused before any plan: one line, exit 2.
+  const auto bad = run_tool(quoted(tool) + " small --plan --speeds 0");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("expected positive impact speeds"), std::string::npos) << bad.err;
 }
 
 TEST_F(DemRun, ABedWhoseSpringsDoNotBelongToItsGrainsIsRejectedWithTheFileAndKey) {
