@@ -315,7 +315,10 @@ SearchResult two_stage(const std::function<double(std::span<const double>)>& glo
                            : minimise_in_unit_box(local_objective, from, local_options);
   fit.evaluations += local.evaluations;
   fit.local_status = local.status;
-  return local.value <= start.value ? local : start;
+  // Compared on one objective: Levenberg–Marquardt reports its own normalisation of the RSS.
+  const double at_local = local_objective(local.x);
+  fit.evaluations += 1;
+  return at_local <= start.value ? local : start;
 }
 
 // σ from the Jacobian of the residual vector at θ (central differences inside the bounds).
@@ -374,8 +377,7 @@ void estimate_uncertainties(
     fit.sigma_inflation = std::sqrt(inflation);
     if (fit.sigma_inflation > 3.0)
       fit.warnings.push_back(
-          "the residuals are strongly correlated (lag-1 autocorrelation " +
-          short_number(rho) +
+          "the residuals are strongly correlated (lag-1 autocorrelation " + short_number(rho) +
           "): the model misses systematic structure, and the uncertainties are widened by " +
           short_number(fit.sigma_inflation, 2) + "x for it");
     s2 *= inflation;
@@ -420,8 +422,8 @@ void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, C
       const double v_end = speed_or_derivative(t).back();
       if (v_end > 0.05 * t.v0)
         fit.warnings.push_back(
-            t.source + ": the trace ends before the projectile stops (v = " +
-            short_number(v_end) + " m/s, " + short_number(100.0 * v_end / t.v0, 2) +
+            t.source + ": the trace ends before the projectile stops (v = " + short_number(v_end) +
+            " m/s, " + short_number(100.0 * v_end / t.v0, 2) +
             " % of v0, at t = " + short_number(t.t.back()) +
             " s): the final depth and the depth-dependent terms are extrapolated");
     }
@@ -520,6 +522,53 @@ CandidateFit force_fit(const std::vector<Trace>& traces, ModelFamily family,
   return fit;
 }
 
+// A switch depth makes the misfit multimodal. The search can settle on a switch at or below the
+// shallowest impact's stop, where the second drag acts on the deeper traces' last millimetres
+// only and the fit is no better than a constant h (measured: the paper's D10 traces at 1, 3 and
+// 5 m/s gave z_s = 54 mm, h2 = 0, against z_s = 5.4 mm with two traces). Then the polish starts
+// again from switches at fixed fractions of that stop, both drags equal to h1 there (the
+// constant-h solution, a neutral start), and the best optimum is kept. A switch well inside
+// every trace costs nothing more.
+SearchResult restart_degenerate_switch(const std::vector<Trace>& traces, CandidateFit& fit,
+                                       const ResidualFunction& residuals, SearchResult best,
+                                       const FitOptions& options) {
+  const auto& specs = fit.family.parameters();
+  auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      if (specs[i].name == name) return i;
+    return specs.size();
+  };
+  const std::size_t zs = index("h.z_s"), h1 = index("h.h1"), h2 = index("h.h2");
+  if (zs == specs.size() || h1 == specs.size() || h2 == specs.size()) return best;
+  double shallowest = std::numeric_limits<double>::infinity();
+  for (const auto& t : traces) shallowest = std::min(shallowest, t.max_depth());
+  if (!(shallowest > 0.0)) return best;
+  if (fit.family.from_unit(best.x)[zs] < 0.9 * shallowest) return best;
+  auto misfit = [&](std::span<const double> u) {  // Σ r², the same for every start
+    std::vector<double> r;
+    if (!residuals(u, r)) return std::numeric_limits<double>::infinity();
+    double sum = 0.0;
+    for (double x : r) sum += x * x;
+    return sum;
+  };
+  double best_misfit = misfit(best.x);
+  const std::vector<double> theta = fit.family.from_unit(best.x);
+  for (double fraction : {0.05, 0.15, 0.35, 0.7}) {
+    std::vector<double> start = theta;
+    start[zs] = std::clamp(fraction * shallowest, specs[zs].lower, specs[zs].upper);
+    start[h2] = std::clamp(start[h1], specs[h2].lower, specs[h2].upper);
+    const SearchResult again =
+        options.local.algorithm == "LM"
+            ? levenberg_marquardt(residuals, fit.family.to_unit(start),
+                                  {.max_evaluations = options.local.max_evaluations})
+            : minimise_in_unit_box(misfit, fit.family.to_unit(start), options.local);
+    const double m = misfit(again.x);
+    fit.evaluations += again.evaluations + 1;
+    if (m < best_misfit) best = again, best_misfit = m;
+  }
+  return best;
+}
+
 CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family,
                             const FitOptions& options) {
   CandidateFit fit(std::move(family));
@@ -527,7 +576,17 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
   std::vector<double> x0(fit.family.size(), 0.05);
   const bool have_force =
       std::all_of(traces.begin(), traces.end(), [](const Trace& t) { return t.has_force(); });
-  if (options.start_from_force) {
+  if (!options.start.empty()) {
+    if (options.start.size() != fit.family.size())
+      throw std::invalid_argument("FitOptions::start: " + std::to_string(options.start.size()) +
+                                  " values for the " + std::to_string(fit.family.size()) +
+                                  " parameters of " + fit.family.label());
+    std::vector<double> theta = options.start;
+    const auto& specs = fit.family.parameters();
+    for (std::size_t i = 0; i < theta.size(); ++i)
+      theta[i] = std::clamp(theta[i], specs[i].lower, specs[i].upper);
+    x0 = fit.family.to_unit(theta);
+  } else if (options.start_from_force) {
     // Without a measured F, the force the trajectory implies, m (g - dv/dt) by central
     // differences, is good enough for a starting point (the polish fits z and v themselves).
     std::vector<Trace> with_force = traces;
@@ -562,6 +621,7 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     return true;
   };
   SearchResult best = two_stage(global_objective, local_objective, x0, options, fit, &residuals);
+  best = restart_degenerate_switch(traces, fit, residuals, best, options);
   // Outliers (a tracking glitch, a frozen stretch): residuals beyond 8 robust sigmas. Reported
   // always; when they are few (at most 5 %, so not the model's own systematic misfit), left out
   // of a second polish from the first optimum.

@@ -42,6 +42,9 @@ struct FitOptions {
   // Trajectory route: start from the force-route estimate (on F, or on m (g - dv/dt) when a
   // trace has no F column).
   bool start_from_force = true;
+  // Trajectory route: start from these parameter values instead (θ in the family's order and
+  // units, e.g. an earlier calibration; clamped to the search bounds). Empty: as above.
+  std::vector<double> start;
   std::vector<std::string> validate() const;
 };
 
@@ -72,7 +75,7 @@ struct CandidateFit {
   std::size_t residuals = 0;  // their number
   double aic = 0.0, bic = 0.0;
   double sigma_inflation = 1.0;  // factor on every σ for correlated residuals (1: white)
-  int evaluations = 0;  // objective evaluations, both stages
+  int evaluations = 0;           // objective evaluations, both stages
   double seconds = 0.0;
   std::string global_status, local_status;
   std::vector<std::string> warnings;

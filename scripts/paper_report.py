@@ -399,19 +399,28 @@ def fig4_force(d10, fit10, out, summary, lines):
     summary["force_coefficients"] = {"early": c_early, "late": c_late, "early_minus_kz": c_early_k,
                                      "late_minus_kz": c_late_k, "z_s": z_s, "k": k,
                                      "fit_h1": h1, "fit_h2": h2}
-    ratio = c_early_k / c_late_k if c_late_k else math.nan
+    def quotient(a, b):  # a / b, NaN when b is zero or either is not finite
+        return a / b if b and math.isfinite(a) and math.isfinite(b) else math.nan
+
+    def shown(x, spec):  # a number as text; "–" for NaN (the report never prints "nan")
+        return format(x, spec) if math.isfinite(x) else "–"
+
+    ratio = quotient(c_early_k, c_late_k)
     verdict("two v² coefficients ≈ 9.1 and ≈ 3.3 kg/m (ratio 2.76)",
-            f"{c_early_k:.2f} and {c_late_k:.2f} (ratio {ratio:.2f}); two-regime fit h1/h2 = "
-            f"{h1 / h2 if h2 else math.nan:.2f}", math.isfinite(ratio) and abs(ratio / 2.76 - 1) <= 0.25)
+            f"{shown(c_early_k, '.2f')} and {shown(c_late_k, '.2f')} (ratio {shown(ratio, '.2f')}); "
+            f"two-regime fit h1/h2 = {shown(quotient(h1, h2), '.2f')}",
+            math.isfinite(ratio) and abs(ratio / 2.76 - 1) <= 0.25)
     lines += [
         f"![force-speed]({figure})\n",
         "The regimes are split at the two-regime fit's switch depth z_s = "
         f"{z_s * 1e3:.2f} mm; k = {k:.1f} N/m from the same fit.\n",
         "| coefficient of v² (kg/m) | early (z < z_s) | late (z ≥ z_s) | ratio |",
         "| --- | --- | --- | --- |",
-        f"| least squares on ⟨F⟩ | {c_early:.3f} | {c_late:.3f} | {c_early / c_late:.2f} |",
-        f"| least squares on ⟨F⟩ − k z | {c_early_k:.3f} | {c_late_k:.3f} | {ratio:.2f} |",
-        f"| two-regime + linear fit (h1, h2) | {h1:.3f} | {h2:.3f} | {h1 / h2 if h2 else math.nan:.2f} |",
+        f"| least squares on ⟨F⟩ | {shown(c_early, '.3f')} | {shown(c_late, '.3f')} | "
+        f"{shown(quotient(c_early, c_late), '.2f')} |",
+        f"| least squares on ⟨F⟩ − k z | {shown(c_early_k, '.3f')} | {shown(c_late_k, '.3f')} | "
+        f"{shown(ratio, '.2f')} |",
+        f"| two-regime + linear fit (h1, h2) | {h1:.3f} | {h2:.3f} | {shown(quotient(h1, h2), '.2f')} |",
         f"| paper | ≈ 9.1 | ≈ 3.3 | 2.76 |",
         "",
     ]

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -123,6 +124,31 @@ TEST(Calibration, SwitchDepthIsRecoveredAndReported) {
   ASSERT_TRUE(fit.per_trace[0].switch_speed.has_value());
   const auto exact = models::DepthSpaceSolver().solve(model_of("two-regime", "linear"), 4.0);
   EXPECT_NEAR(*fit.per_trace[0].switch_speed, exact.switch_speeds.at(0), 1e-4);
+}
+
+TEST(Calibration, ASwitchBelowTheShallowestStopIsSearchedAgainFromInside) {
+  // The paper's D10 traces once led the search to z_s = 54 mm with h2 = 0: a switch below the
+  // 23 mm stop of the slowest impact, h2 acting on the last millimetres of the deeper ones only,
+  // no better than a constant h. The extreme of that: a switch below every stop, where neither
+  // z_s nor h2 changes any residual and a local polish cannot move them. Started there (no
+  // global stage to escape it), the fit must find the true switch inside every trace.
+  std::vector<fitting::Trace> traces;
+  for (double v0 : {1.0, 3.0, 5.0}) traces.push_back(trace_of("two-regime", "linear", v0));
+  double shallowest = 1.0, deepest = 0.0;
+  for (const auto& t : traces)
+    shallowest = std::min(shallowest, t.max_depth()), deepest = std::max(deepest, t.max_depth());
+  ASSERT_LT(1.5 * shallowest, deepest);
+  FitOptions o;
+  o.global.algorithm = "none";
+  o.start = {1.2, 0.0, 1.5 * deepest, 80.0};  // h1, h2, z_s, k
+  const auto fit = fitting::fit_family(traces, ModelFamily("two-regime", "linear"), o);
+  const auto truth = true_parameters("two-regime", "linear");
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    EXPECT_NEAR(fit.theta[i], truth[i], 1e-4 * truth[i]) << fit.family.parameters()[i].name;
+  // A start of the wrong size is refused.
+  o.start = {1.0};
+  EXPECT_THROW(fitting::fit_family(traces, ModelFamily("two-regime", "linear"), o),
+               std::invalid_argument);
 }
 
 TEST(Calibration, JointFitOverSeveralSpeedsRecoversTheSharedParameters) {
