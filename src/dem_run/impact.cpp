@@ -132,12 +132,38 @@ void fill_steps(ImpactResult& r, const dem::Engine& e, double t) {
 
 }  // namespace
 
+namespace {
+
+// The engine of one impact: the bed's grains, the projectile at the bed's centre just touching
+// the grains under it and moving down at v0 (its id in `projectile`), the bed's springs restored
+// (grain ids are the bed's indices).
+dem::Engine impact_engine(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
+                          const std::vector<dem::SpringRecord>& springs, double v0, int threads,
+                          std::uint32_t& projectile) {
+  std::vector<dem::ParticleSpec> ps = grains;
+  projectile =
+      dem::add_projectile(ps, 0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * scene.projectile.diameter,
+                          scene.projectile_material, v0, 0.0);
+  dem::Engine e(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
+  if (!springs.empty()) {
+    try {
+      e.set_springs(springs);
+    } catch (const std::invalid_argument& x) {
+      throw io::InputError(std::string("the bed's contact springs do not belong to its grains (") +
+                           x.what() + "); prepare the bed again");
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
 ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
                         const std::vector<dem::SpringRecord>& springs, double v0, int threads,
                         const std::function<void(const ImpactProgress&)>& progress,
                         const CheckpointOptions& checkpoint) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cx = 0.5 * scene.box_x, cy = 0.5 * scene.box_y;
+  const double cy = 0.5 * scene.box_y;  // the snapshots' slab is centred on the impact axis
   ImpactResult r;
   Loop loop;
   std::optional<dem::Engine> engine;
@@ -145,20 +171,8 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     engine.emplace(load_checkpoint(checkpoint.path, v0, loop, r));
     engine->set_threads(threads);
   } else {
-    std::vector<dem::ParticleSpec> ps = grains;
-    loop.proj = dem::add_projectile(ps, cx, cy, 0.5 * scene.projectile.diameter,
-                                    scene.projectile_material, v0, 0.0);
-    loop.z0 = ps[loop.proj].position.z;
-    engine.emplace(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
-    if (!springs.empty()) {  // grain ids are the bed's indices
-      try {
-        engine->set_springs(springs);
-      } catch (const std::invalid_argument& e) {
-        throw io::InputError(
-            std::string("the bed's contact springs do not belong to its grains (") + e.what() +
-            "); prepare the bed again");
-      }
-    }
+    engine.emplace(impact_engine(scene, grains, springs, v0, threads, loop.proj));
+    loop.z0 = engine->position(loop.proj).z;
     r.v0 = v0;
     r.mass = engine->mass(loop.proj);
     r.diameter = scene.projectile.diameter;
@@ -266,23 +280,20 @@ ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>&
                        long probe_steps) {
   ImpactPlan plan;
   plan.dt_mode = scene.run.adaptive_dt ? "adaptive" : "fixed";
-  std::vector<dem::ParticleSpec> ps = grains;
-  const bool probe = !grains.empty() && probe_steps > 0;
-  if (grains.empty()) {  // no bed yet: its smallest and largest grains stand for it
-    for (double d : {scene.bed.diameter_min, scene.bed.diameter_max})
-      ps.push_back(
-          {{0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * d}, {}, {}, 0.5 * d, scene.bed_material});
-  }
-  dem::add_projectile(ps, 0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * scene.projectile.diameter,
-                      scene.projectile_material, v0, 0.0);
-  if (!probe) {
+  if (grains.empty() || probe_steps <= 0) {
+    // No bed yet: its smallest and largest grains and the projectile stand for it.
+    std::vector<dem::ParticleSpec> ps = grains;
+    if (ps.empty())
+      for (double d : {scene.bed.diameter_min, scene.bed.diameter_max})
+        ps.push_back({{}, {}, {}, 0.5 * d, scene.bed_material});
+    ps.push_back({{}, {}, {}, 0.5 * scene.projectile.diameter, scene.projectile_material});
     plan.dt = scene.run.dt > 0.0
                   ? scene.run.dt
                   : dem::Engine::automatic_time_step(scene.material_table(), scene.walls(), ps, v0,
                                                      scene.run.steps_per_contact);
   } else {
-    dem::Engine e(scene.material_table(), scene.walls(), ps, scene.engine_settings(v0, threads));
-    if (!springs.empty()) e.set_springs(springs);
+    std::uint32_t projectile = 0;
+    dem::Engine e = impact_engine(scene, grains, springs, v0, threads, projectile);
     plan.dt = e.dt();
     e.run(std::max(1L, probe_steps / 10));  // warm-up: first touches of every array
     const auto t0 = std::chrono::steady_clock::now();
@@ -290,7 +301,6 @@ ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>&
     plan.seconds_per_step =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
         static_cast<double>(probe_steps);
-    plan.particles = e.size();
   }
   plan.steps_to_t_max = std::lround(std::ceil(scene.run.t_max / plan.dt));
   return plan;

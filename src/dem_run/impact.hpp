@@ -83,7 +83,6 @@ struct ImpactPlan {
   std::string dt_mode = "fixed";
   long steps_to_t_max = 0;
   double seconds_per_step = 0.0;
-  std::size_t particles = 0;
 };
 ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>& grains,
                        const std::vector<dem::SpringRecord>& springs, double v0, int threads,

@@ -139,9 +139,8 @@ int plan(const Arguments& a, const Scene& scene, const std::filesystem::path& di
          const std::vector<double>& speeds) {
   std::string bed_path;
   const std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path);
-  const std::size_t particles = bed ? bed->grains.size() + 1 : 0;
   const auto [side_by_side, per_impact] =
-      impact_layout(bed ? particles : 1, scene, speeds.size(), threads);
+      impact_layout(bed ? bed->grains.size() + 1 : 1, scene, speeds.size(), threads);
   if (bed)
     fmt::print("plan: {} on the bed {} ({} grains); {} impact(s) side by side, {} thread(s) each\n",
                scene.name, bed_path, bed->grains.size(), side_by_side, per_impact);
