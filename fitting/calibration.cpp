@@ -543,7 +543,8 @@ SearchResult restart_degenerate_switch(const std::vector<Trace>& traces, Candida
   double shallowest = std::numeric_limits<double>::infinity();
   for (const auto& t : traces) shallowest = std::min(shallowest, t.max_depth());
   if (!(shallowest > 0.0)) return best;
-  if (fit.family.from_unit(best.x)[zs] < 0.9 * shallowest) return best;
+  const std::vector<double> theta = fit.family.from_unit(best.x);
+  if (theta[zs] < 0.9 * shallowest) return best;
   auto misfit = [&](std::span<const double> u) {  // Σ r², the same for every start
     std::vector<double> r;
     if (!residuals(u, r)) return std::numeric_limits<double>::infinity();
@@ -552,7 +553,6 @@ SearchResult restart_degenerate_switch(const std::vector<Trace>& traces, Candida
     return sum;
   };
   double best_misfit = misfit(best.x);
-  const std::vector<double> theta = fit.family.from_unit(best.x);
   for (double fraction : {0.05, 0.15, 0.35, 0.7}) {
     std::vector<double> start = theta;
     start[zs] = std::clamp(fraction * shallowest, specs[zs].lower, specs[zs].upper);
