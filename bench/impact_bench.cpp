@@ -1,18 +1,21 @@
 // The cost and the error of dem_run's shortcuts on the s1 scene (8000 glass grains, 10 cm box,
 // 20 mm glass projectile at 5 m/s): the automatic time step against the paper's 6e-9 s over the
-// first millisecond (where the forces peak), sleeping on and off, the trace sampling interval.
+// first millisecond (where the forces peak), sleeping on and off, the adaptive step, softened
+// grains (every Young's modulus divided by 3, 10 or 30: longer contacts, larger steps).
 //
-// Usage: impact_bench [--bed FILE.h5] [--threads N] [--full [--cases LIST]]
-//   --full adds the runs to rest; --cases picks some of them (comma-separated, in this order:
-//   ref, auto, double, sleep, adaptive; default all), the errors being against the first run.
+// Usage: impact_bench [--bed FILE.h5] [--threads N] [--full [--cases LIST] [--repeats N]]
+//   --full adds the runs to rest; --cases picks some of them (comma-separated, run in the given
+//   order; default ref, auto, double, sleep, adaptive), the errors being against the first run.
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "src/dem_run/bed.hpp"
 #include "src/dem_run/impact.hpp"
@@ -32,70 +35,89 @@ double peak(const std::vector<double>& f) {
   return m;
 }
 
+// The s1 scene with every Young's modulus divided by `softening` (1: the real one). The bed is
+// deposited at the same E/100 as the real one's (bed.softening = 100 / softening), so that the
+// softened beds differ from the real bed only by the stiffness they are relaxed at.
+Scene softened(Scene scene, double softening) {
+  for (auto& m : scene.materials) m.youngs_modulus /= softening;
+  scene.bed.softening = std::max(1.0, scene.bed.softening / softening);
+  return scene;
+}
+
+// The bed for `scene`: read from `file` when present, else prepared (timed) and written there.
+Bed bed_for(const Scene& scene, const std::string& file, int threads, const std::string& what) {
+  if (std::filesystem::exists(file)) {
+    fmt::print("{}: bed read from {}\n\n", what, file);
+    return read_bed(file);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Bed bed = prepare_bed(scene, threads, {});
+  const double prep = seconds_since(t0);
+  std::filesystem::create_directories(std::filesystem::path(file).parent_path());
+  write_bed(file, bed, scene);
+  fmt::print(
+      "{}: bed prepared in {:.0f} s wall ({} threads): {} grains, deposition {:.3f} s simulated "
+      "at E/{:g}, height {:.2f} mm, packing fraction {:.4f}, coordination {:.2f}; written to "
+      "{}.\n\n",
+      what, prep, threads, bed.stats.grains, bed.settle_time, bed.softening,
+      1e3 * bed.stats.height, bed.stats.packing_fraction, bed.stats.coordination_mean, file);
+  return bed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string bed_file = "build/bench-cache/s1-bed.h5";
   int threads = 2;
   bool full = false;
-  std::string picked = "ref,auto,double,sleep,adaptive";
-  std::string chosen = picked;
+  int repeats = 1;
+  const std::vector<std::string> every = {"ref",    "auto",   "double", "sleep",
+                                          "adaptive", "soft3", "soft10", "soft30"};
+  const std::vector<std::string> by_default = {"ref", "auto", "double", "sleep", "adaptive"};
+  std::vector<std::string> chosen = by_default;
   CLI::App app{
       "The cost and the error of dem_run's shortcuts on the s1 scene (5 m/s impact): the time "
       "step over the first millisecond against the paper's 6e-9 s, and with --full whole impacts "
-      "to rest (sleeping on and off, half and double the step, the adaptive step); a Markdown "
-      "table on stdout."};
-  app.add_option("--bed", bed_file, "s1 bed (HDF5); prepared and written there when missing")
+      "to rest (sleeping on and off, half and double the step, the adaptive step, softened "
+      "grains); a Markdown table on stdout."};
+  app.add_option("--bed", bed_file,
+                 "s1 bed (HDF5); prepared and written there when missing (a softened case's "
+                 "bed: the same name with -softN before .h5)")
       ->capture_default_str();
   app.add_option("--threads", threads, "threads per run")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_flag("--full", full, "also the whole impacts to rest (tens of minutes)");
+  app.add_option("--repeats", repeats,
+                 "with --full, run each case this many times at dt x (1 + k 1e-6), k = 0.."
+                 "N-1, and compare the cases' means (a perturbation far below any error, so "
+                 "the spread is the packing's chaos)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   app.add_option("--cases", chosen,
-                 "with --full, only these runs to rest (comma-separated, of "
-                 "ref,auto,double,sleep,adaptive; errors are against the first)")
+                 "with --full, only these runs to rest (comma-separated; errors are against "
+                 "the first): ref (sleeping off, dt/2), auto, double (2 dt), sleep, adaptive, "
+                 "softN (every E / N, N = 3, 10, 30, on a bed relaxed at that stiffness, auto "
+                 "dt)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(every))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  {
-    const std::string known = ",ref,auto,double,sleep,adaptive,";
-    std::string item;
-    for (std::size_t i = 0; i <= chosen.size(); ++i)
-      if (i == chosen.size() || chosen[i] == ',') {
-        if (known.find("," + item + ",") == std::string::npos) {
-          fmt::print(stderr, "impact_bench: --cases: unknown run '{}' (expected some of {})\n",
-                     item, known.substr(1, known.size() - 2));
-          return 1;
-        }
-        item.clear();
-      } else {
-        item += chosen[i];
-      }
-    if (chosen != picked) picked = "," + chosen + ",";
-  }
+  const bool all = chosen == by_default && app.count("--cases") == 0;
   Scene scene = load_scene("s1");
-  Bed bed;
-  if (std::filesystem::exists(bed_file)) {
-    bed = read_bed(bed_file);
-    fmt::print("## dem_run shortcuts on s1 (bed read from {})\n\n", bed_file);
-  } else {
-    const auto t0 = std::chrono::steady_clock::now();
-    bed = prepare_bed(scene, threads, {});
-    const double prep = seconds_since(t0);
-    std::filesystem::create_directories(std::filesystem::path(bed_file).parent_path());
-    write_bed(bed_file, bed, scene);
-    fmt::print(
-        "## dem_run shortcuts on s1\n\nBed prepared in {:.0f} s wall ({} threads): {} grains, "
-        "deposition {:.3f} s "
-        "simulated at E/{:g}, height {:.2f} mm, packing fraction {:.4f}, coordination {:.2f}.\n\n",
-        prep, threads, bed.stats.grains, bed.settle_time, bed.softening, 1e3 * bed.stats.height,
-        bed.stats.packing_fraction, bed.stats.coordination_mean);
-  }
+  fmt::print("## dem_run shortcuts on s1\n\n");
+  Bed bed = bed_for(scene, bed_file, threads, "s1");
 
-  const bool all = picked == "ref,auto,double,sleep,adaptive";
-  const double auto_dt = gi::dem::Engine::automatic_time_step(
-      scene.material_table(), scene.walls(),
-      {{{}, {}, {}, 0.5 * 3.2e-3, 0}, {{}, {}, {}, 0.5 * 4.8e-3, 0}, {{}, {}, {}, 0.01, 0}}, 5.0,
-      50.0);
+  // The automatic step exactly as dem_run takes it (from this bed's grains and the projectile):
+  // a step that differs in the fourth digit already moves the depth to rest by ~1.5% on s1
+  // (the packing's chaos), so the bench must not approximate it.
+  auto automatic_step = [&](const Scene& s, const Bed& b) {
+    Scene a = s;
+    a.run.dt = 0.0;
+    a.run.adaptive_dt = false;
+    return plan_impact(a, b.grains, b.springs, 5.0, threads, 1).dt;
+  };
+  const double auto_dt = automatic_step(scene, bed);
   // 1. The time step over the first millisecond (sleeping off): 6e-9 s is the reference.
   if (all) {
     fmt::print(
@@ -142,35 +164,91 @@ int main(int argc, char** argv) {
   struct Case {
     const char* key;
     const char* name;
-    double dt;
+    double dt_factor;  // of the automatic step; 0: adaptive
     bool sleep;
-    bool adaptive;
+    double softening;
   };
   const Case cases[] = {
-      {"ref", "sleeping off, dt/2 (reference)", 0.5 * auto_dt, false, false},
-      {"auto", "sleeping off, auto dt", auto_dt, false, false},
-      {"double", "sleeping off, 2 x auto dt (25 steps per contact)", 2.0 * auto_dt, false, false},
-      {"sleep", "sleeping on, auto dt", auto_dt, true, false},
-      {"adaptive", "sleeping off, adaptive dt (mean step)", 0.0, false, true}};
-  ImpactResult best;
-  bool have_best = false;
-  for (const Case& c : cases) {
-    if (picked.find("," + std::string(c.key) + ",") == std::string::npos &&
-        picked != "ref,auto,double,sleep,adaptive")
-      continue;
-    Scene s = scene;
-    s.run.dt = c.dt;
-    s.run.adaptive_dt = c.adaptive;
+      {"ref", "sleeping off, dt/2 (reference)", 0.5, false, 1.0},
+      {"auto", "sleeping off, auto dt", 1.0, false, 1.0},
+      {"double", "sleeping off, 2 x auto dt (25 steps per contact)", 2.0, false, 1.0},
+      {"sleep", "sleeping on, auto dt", 1.0, true, 1.0},
+      {"adaptive", "sleeping off, adaptive dt (mean step)", 0.0, false, 1.0},
+      {"soft3", "E / 3, sleeping off, auto dt", 1.0, false, 3.0},
+      {"soft10", "E / 10, sleeping off, auto dt", 1.0, false, 10.0},
+      {"soft30", "E / 30, sleeping off, auto dt", 1.0, false, 30.0}};
+  struct Ensemble {
+    std::string name;
+    std::vector<double> depth, t_stop;
+    double wall = 0.0;
+  };
+  std::vector<Ensemble> ensembles;
+  ImpactResult first;
+  bool have_first = false;
+  for (const std::string& key : chosen) {
+    const Case& c = *std::find_if(std::begin(cases), std::end(cases),
+                                  [&](const Case& x) { return key == x.key; });
+    Scene s = softened(scene, c.softening);
+    Bed soft;
+    if (c.softening != 1.0) {
+      const std::filesystem::path f(bed_file);
+      const std::string file =
+          (f.parent_path() / fmt::format("{}-soft{:g}.h5", f.stem().string(), c.softening))
+              .string();
+      soft = bed_for(s, file, threads, fmt::format("E / {:g}", c.softening));
+    }
+    const Bed& b = c.softening != 1.0 ? soft : bed;
+    const double dt = automatic_step(s, b);
+    s.run.adaptive_dt = c.dt_factor == 0.0;
     s.sleep.enabled = c.sleep;
     s.run.t_max = 0.1;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ImpactResult r = run_impact(s, bed.grains, bed.springs, 5.0, threads, {});
-    const double wall = seconds_since(t0);
-    if (!have_best) best = r, have_best = true;
-    fmt::print("| {} | {:.3g} | {} | {:.0f} | {:.4f} | {:.1e} | {:.3f} | {:.1e} | {}/{} |\n",
-               c.name, r.dt, r.steps, wall, 1e3 * r.depth, std::abs(r.depth / best.depth - 1.0),
-               1e3 * r.t_stop, std::abs(r.t_stop / best.t_stop - 1.0), r.awake_at_end, r.particles);
-    std::fflush(stdout);
+    Ensemble e{c.name, {}, {}, 0.0};
+    for (int k = 0; k < repeats; ++k) {
+      // Run k: the step (or the adaptive step's first) times 1 + k 1e-6, a perturbation far
+      // below any integration error, so that the runs sample the packing's chaos.
+      s.run.dt = c.dt_factor * dt * (1.0 + 1e-6 * k);
+      const auto t0 = std::chrono::steady_clock::now();
+      const ImpactResult r = run_impact(s, b.grains, b.springs, 5.0, threads, {});
+      const double wall = seconds_since(t0);
+      if (!have_first) first = r, have_first = true;
+      e.depth.push_back(r.depth), e.t_stop.push_back(r.t_stop), e.wall += wall;
+      fmt::print("| {}{} | {:.10g} | {} | {:.0f} | {:.4f} | {:.1e} | {:.3f} | {:.1e} | {}/{} |\n",
+                 c.name, repeats > 1 ? fmt::format(", run {}", k) : std::string(), r.dt, r.steps,
+                 wall, 1e3 * r.depth, std::abs(r.depth / first.depth - 1.0), 1e3 * r.t_stop,
+                 std::abs(r.t_stop / first.t_stop - 1.0), r.awake_at_end, r.particles);
+      std::fflush(stdout);
+    }
+    ensembles.push_back(std::move(e));
+  }
+  if (repeats < 2) return 0;
+  // Mean and sample standard deviation; a case's bias is its mean minus the first case's, with
+  // the standard error of that difference.
+  auto stats = [](const std::vector<double>& x) {
+    double m = 0.0, q = 0.0;
+    for (double a : x) m += a / static_cast<double>(x.size());
+    for (double a : x) q += (a - m) * (a - m) / static_cast<double>(x.size() - 1);
+    return std::pair{m, std::sqrt(q)};
+  };
+  fmt::print(
+      "\n### Ensembles: {} runs per case at dt x (1 + k 1e-6), k = 0..{}; differences against "
+      "the first case, ± their standard error\n\n"
+      "| run | depth (mm), mean ± std | relative std | depth difference (mm) | relative | "
+      "t_stop (ms), mean ± std | relative std | t_stop difference (ms) | wall per run (s) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+      repeats, repeats - 1);
+  const auto [d0, sd0] = stats(ensembles.front().depth);
+  const auto [t0, st0] = stats(ensembles.front().t_stop);
+  const double n = repeats;
+  for (const auto& e : ensembles) {
+    const auto [d, sd] = stats(e.depth);
+    const auto [t, st] = stats(e.t_stop);
+    const double se_d = std::sqrt((sd * sd + sd0 * sd0) / n);
+    const double se_t = std::sqrt((st * st + st0 * st0) / n);
+    fmt::print(
+        "| {} | {:.3f} ± {:.3f} | {:.1e} | {:+.3f} ± {:.3f} | {:+.1e} | {:.2f} ± {:.2f} | {:.1e} | "
+        "{:+.2f} ± {:.2f} | {:.0f} |\n",
+        e.name, 1e3 * d, 1e3 * sd, sd / d, 1e3 * (d - d0), 1e3 * se_d, d / d0 - 1.0, 1e3 * t,
+        1e3 * st, st / t, 1e3 * (t - t0), 1e3 * se_t, e.wall / n);
   }
   return 0;
 }

@@ -39,6 +39,10 @@ PAPER = {
 }
 
 
+CHAINS_KEPT = 4000  # contacts per snapshot in the committed force chains (the visible ones)
+CHAINS_SUFFIX = "-chains.csv"  # LABEL-vV.csv is a trace, LABEL-vV-chains.csv its force chains
+
+
 def attr(f, name, default=None):
     if name not in f.attrs:
         return default
@@ -81,7 +85,7 @@ def load_reference_trace(path):
             "snapshots": []}
     for key in ("t", "z", "v", "F", "F_avg"):
         item[key] = data[key]
-    chains = path[:-len(".csv")] + "-chains.csv"
+    chains = path[:-len(".csv")] + CHAINS_SUFFIX
     if os.path.exists(chains):
         _, c = read_commented_csv(chains)
         for time in np.unique(c["time"]):
@@ -135,7 +139,7 @@ def load_impacts(folder, reference=None, label=None):
     have = {i["v0"] for i in out}
     if reference and label:
         for path in glob.glob(os.path.join(reference, "traces", f"{label}-v*.csv")):
-            if path.endswith("-chains.csv"):
+            if path.endswith(CHAINS_SUFFIX):
                 continue
             item = load_reference_trace(path)
             if item["v0"] not in have:
@@ -154,7 +158,6 @@ def grain_material(scene_text):
         return 1520.0, 0.45
 
 
-CHAINS_KEPT = 4000  # contacts per snapshot in the committed force chains (the visible ones)
 
 VERDICTS = []  # (the paper's statement, ours, agrees?)
 
@@ -723,7 +726,7 @@ def write_reference(ref, out, d10, d5, blocks):
                     cells.append((b - a) * dt)
                     fh.write(",".join(repr(c) for c in cells) + "\n")
             if i["snapshots"]:  # the force chains (contacts in the slab, x-z plane), 6 digits
-                with open(os.path.join(ref, "traces", f"{label}-v{v0}-chains.csv"), "w") as fh:
+                with open(os.path.join(ref, "traces", f"{label}-v{v0}{CHAINS_SUFFIX}"), "w") as fh:
                     fh.write(f"# force chains of {os.path.basename(i['path'])}: the "
                              f"{CHAINS_KEPT} strongest contacts in the slab through the impact "
                              "axis at each snapshot time (x, z of the two centres, m; normal "

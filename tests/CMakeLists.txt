@@ -97,7 +97,7 @@ endforeach()
 add_test(NAME BenchHelp.impact_bench_rejects_unknown_case
          COMMAND $<TARGET_FILE:impact_bench> --cases ref,fast)
 set_tests_properties(BenchHelp.impact_bench_rejects_unknown_case PROPERTIES LABELS unit TIMEOUT 30
-                     PASS_REGULAR_EXPRESSION "--cases: unknown run 'fast' \\(expected some of")
+                     PASS_REGULAR_EXPRESSION "--cases: fast not in \\{ref,auto,")
 add_test(NAME BenchHelp.dem_bench_rejects_missing_bed COMMAND $<TARGET_FILE:dem_bench> /nonexistent/bed.txt)
 set_tests_properties(BenchHelp.dem_bench_rejects_missing_bed PROPERTIES LABELS unit TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "bed: File does not exist: /nonexistent/bed.txt")

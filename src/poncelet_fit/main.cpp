@@ -33,8 +33,35 @@ struct Arguments {
   std::string output;
   std::string plot_dir;
   bool quiet = false;
+  bool list_forms = false;
   gi::fitting::FitOptions options;
 };
+
+// "k [N/m], lambda [m]" for --list-forms; "-" for a form without parameters.
+std::string parameter_list(const gi::models::ParametricForm& form) {
+  std::string out;
+  for (const auto& spec : form.parameter_specs())
+    out += fmt::format("{}{} [{}]", out.empty() ? "" : ", ", spec.name, spec.unit);
+  return out.empty() ? "-" : out;
+}
+
+// One tab-separated row per registered form: kind (h or f), name, whether the form can bring
+// the projectile to rest (an f that is not identically zero; h alone never can: it only
+// limits the speed), parameters and the law. Scripts read the names from here instead of
+// keeping their own list.
+void list_forms() {
+  std::cout << "kind\tform\tstops\tparameters\tequation\n";
+  for (auto name : gi::models::velocity_drag_forms()) {
+    const auto h = gi::models::make_velocity_drag(name);
+    std::cout << fmt::format("h\t{}\t-\t{}\t{}\n", name, parameter_list(*h), h->equation());
+  }
+  for (auto name : gi::models::depth_resistance_forms()) {
+    const auto f = gi::models::make_depth_resistance(name);
+    const bool stops = !f->parameter_specs().empty();
+    std::cout << fmt::format("f\t{}\t{}\t{}\t{}\n", name, stops ? "yes" : "no",
+                             parameter_list(*f), f->equation());
+  }
+}
 
 std::vector<std::string> checked_forms(const std::vector<std::string>& given,
                                        std::span<const std::string_view> known,
@@ -184,16 +211,24 @@ int main(int argc, char** argv) {
   app.add_option("--force-points", o.force_points, "force route: time-averaged points per trace")
       ->capture_default_str();
   app.add_flag("-q,--quiet", a.quiet, "no progress or summary on stderr");
+  app.add_flag("--list-forms", a.list_forms,
+               "print the h and f forms (tab-separated: kind, form, stops, parameters, "
+               "equation) and exit");
   app.footer(
       "Examples:\n"
       "  poncelet_fit traces/v3.h5 -o model.json --plot figures\n"
       "  poncelet_fit a.csv b.csv --each --h two-regime --f linear\n"
       "  poncelet_fit trace.csv --route force\n"
+      "  poncelet_fit --list-forms\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (a.list_forms) {
+    list_forms();
+    return 0;
   }
   std::vector<std::string> command(argv, argv + argc);
   try {

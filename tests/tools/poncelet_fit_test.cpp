@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "fitting/model_family.hpp"
 #include "fitting/synthetic_trace.hpp"
 #include "models/depth_space_solver.hpp"
+#include "models/form_registry.hpp"
 #include "src/io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
 #include "tests/tools/temp_dir_test.hpp"
@@ -75,6 +77,41 @@ TEST_F(PonceletFit, EachGivesAPerSpeedSweep) {
                           quoted(dir_ / "b.csv") + " --each --h two-regime --f linear -q");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Per-speed fits of two-regime + linear"), std::string::npos);
+}
+
+// Scripts loop over the forms through --list-forms: every registered form must be listed once,
+// with its kind, and only the f that is identically zero may be marked as unable to stop.
+TEST(PonceletFitListForms, ListsEveryRegisteredFormAndWhetherItCanStop) {
+  const auto r = run_tool(quoted(fit_tool) + " --list-forms");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "kind\tform\tstops\tparameters\tequation");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::istringstream cell(line);
+    for (std::string c; std::getline(cell, c, '\t');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 5u) << line;
+    rows.push_back(cells);
+  }
+  auto find = [&](const std::string& kind, std::string_view name) {
+    return std::count_if(rows.begin(), rows.end(),
+                         [&](const auto& c) { return c[0] == kind && c[1] == name; });
+  };
+  const auto h = models::velocity_drag_forms();
+  const auto f = models::depth_resistance_forms();
+  ASSERT_EQ(rows.size(), h.size() + f.size());
+  for (auto name : h) EXPECT_EQ(find("h", name), 1) << name;
+  for (auto name : f) EXPECT_EQ(find("f", name), 1) << name;
+  for (const auto& c : rows) {
+    if (c[0] == "h") {
+      EXPECT_EQ(c[2], "-") << c[1];
+    } else {
+      EXPECT_EQ(c[2], c[1] == "none" ? "no" : "yes") << c[1];
+    }
+  }
 }
 
 TEST_F(PonceletFit, ForceRouteNeedsTheForceColumn) {
