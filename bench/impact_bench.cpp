@@ -59,8 +59,8 @@ Bed bed_for(const Scene& scene, const std::string& file, int threads, const std:
       "{}: bed prepared in {:.0f} s wall ({} threads): {} grains, deposition {:.3f} s simulated "
       "at E/{:g}, height {:.2f} mm, packing fraction {:.4f}, coordination {:.2f}; written to "
       "{}.\n\n",
-      what, prep, threads, bed.stats.grains, bed.settle_time, bed.softening,
-      1e3 * bed.stats.height, bed.stats.packing_fraction, bed.stats.coordination_mean, file);
+      what, prep, threads, bed.stats.grains, bed.settle_time, bed.softening, 1e3 * bed.stats.height,
+      bed.stats.packing_fraction, bed.stats.coordination_mean, file);
   return bed;
 }
 
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool full = false;
   int repeats = 1;
-  const std::vector<std::string> every = {"ref",    "auto",   "double", "sleep",
+  const std::vector<std::string> every = {"ref",      "auto",  "double", "sleep",
                                           "adaptive", "soft3", "soft10", "soft30"};
   const std::vector<std::string> by_default = {"ref", "auto", "double", "sleep", "adaptive"};
   std::vector<std::string> chosen = by_default;

@@ -58,8 +58,8 @@ void list_forms() {
   for (auto name : gi::models::depth_resistance_forms()) {
     const auto f = gi::models::make_depth_resistance(name);
     const bool stops = !f->parameter_specs().empty();
-    std::cout << fmt::format("f\t{}\t{}\t{}\t{}\n", name, stops ? "yes" : "no",
-                             parameter_list(*f), f->equation());
+    std::cout << fmt::format("f\t{}\t{}\t{}\t{}\n", name, stops ? "yes" : "no", parameter_list(*f),
+                             f->equation());
   }
 }
 
