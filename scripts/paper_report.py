@@ -647,7 +647,10 @@ def main():
         table += [f"| {a} | {b} | {c} |" for a, b, c in VERDICTS]
         table.append("\n(Agreement: within 5 % for the bed's height and coordination, 1 point of packing "
                      "fraction, 10 % spread of t_stop, 0.05 of the 1/3 exponent, 25 % of the ratio of the "
-                     "v² coefficients.)\n")
+                     "v² coefficients.) Each speed is a single impact, and a single impact is one draw: "
+                     "on s1, runs whose time steps differ by one part in a million scatter by 2 % in "
+                     "depth and 4 % in t_stop (docs/benchmarks.md, session 11), so differences of that "
+                     "size here are not resolved.\n")
         lines[2:2] = table
     summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
     sources = [os.path.join(out, "timings.csv")]

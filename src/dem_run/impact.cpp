@@ -167,7 +167,12 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   ImpactResult r;
   Loop loop;
   std::optional<dem::Engine> engine;
+  // A run that has a checkpoint (it resumed from one or wrote one) and reaches t_max short of
+  // rest keeps a final one, so that --resume with a larger run.t_max extends it; short runs
+  // that never checkpointed leave nothing behind.
+  bool checkpointed = false;
   if (checkpoint.resume && !checkpoint.path.empty() && std::filesystem::exists(checkpoint.path)) {
+    checkpointed = true;
     engine.emplace(load_checkpoint(checkpoint.path, v0, loop, r));
     engine->set_threads(threads);
   } else {
@@ -222,12 +227,19 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
       break;
     }
     if (t >= scene.run.t_max) {
+      if (checkpointed) {
+        Loop saved = loop;
+        saved.wall_before = elapsed();
+        save_checkpoint(checkpoint.path, saved, r, e);
+        r.checkpoint_kept = true;
+      }
       r.t_stop = t;
       break;
     }
     const auto now = std::chrono::steady_clock::now();
     if (!checkpoint.path.empty()) {
-      const bool stop_here = checkpoint.stop_at > 0.0 && t >= checkpoint.stop_at;
+      const bool stop_here = (checkpoint.stop_at > 0.0 && t >= checkpoint.stop_at) ||
+                             (checkpoint.stop_requested != nullptr && *checkpoint.stop_requested);
       const bool due =
           checkpoint.every_seconds > 0.0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint.every_seconds;
@@ -236,6 +248,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
         saved.wall_before = elapsed();
         save_checkpoint(checkpoint.path, saved, r, e);
         last_checkpoint = now;
+        checkpointed = true;
         if (stop_here) {
           r.ended = "interrupted";
           r.t_stop = t;
@@ -268,7 +281,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   r.awake_at_end = e.awake_count();
   r.wall_seconds = elapsed();
   fill_steps(r, e, r.t.back());
-  if (!checkpoint.path.empty()) {
+  if (!checkpoint.path.empty() && !r.checkpoint_kept) {
     std::error_code ignored;
     std::filesystem::remove(checkpoint.path, ignored);  // complete: the checkpoint has served
   }

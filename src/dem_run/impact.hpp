@@ -2,6 +2,7 @@
 // One impact: the projectile placed at the bed's centre at first contact, fired down at v0, run
 // until it stays at rest (|v|/v0 below run.stop_ratio for run.hold) or until run.t_max.
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct ImpactResult {
   std::vector<double> contacts;           // projectile contacts per sample
   double depth = 0.0, t_stop = 0.0;
   std::string ended;               // "rest", "t_max" or "interrupted"
+  bool checkpoint_kept = false;    // ended at t_max short of rest, its checkpoint kept to extend
   std::string engine = "dem_run";  // or "lammps"
   double dt = 0.0;                 // the step; with dt_mode "adaptive", the mean step
   std::string dt_mode = "fixed";
@@ -64,6 +66,8 @@ struct CheckpointOptions {
   double every_seconds = 0.0;
   double stop_at = 0.0;
   bool resume = false;
+  // Set (e.g. by a SIGINT handler) to checkpoint at the next sample and stop as "interrupted".
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
 // springs: the bed's contact springs at rest (Bed::springs), restored before the first step.

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -67,6 +68,19 @@ bool has_suffix(const std::string& s, const std::string& suffix) {
 
 // The bed given (--bed, or the scene's bed.file), or the one this scene wrote to DIR/bed.h5
 // before; nothing when it has to be prepared. bed_path: where it is (or will be written).
+// Ctrl-C or a job scheduler's SIGTERM during impacts: the running impacts checkpoint at their
+// next sample and stop as "interrupted" (--resume continues them); speeds not yet started are
+// skipped. A second signal ends the process at once (the handler restores the default).
+std::atomic<bool> stop_requested{false};
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+void request_stop(int number) {
+  stop_signal.store(number);
+  stop_requested.store(true);
+  std::signal(number, SIG_DFL);
+}
+
 std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
                                 const std::filesystem::path& dir, std::string& bed_path) {
   std::string given = a.bed.empty() ? scene.bed.file : a.bed;
@@ -348,7 +362,8 @@ int run(const Arguments& a) {
         std::cerr << "\r\033[K" << text(v0, p) << std::flush;
     };
     const std::string stem = (dir / ("impact-v" + speed_name(v0))).string();
-    const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume};
+    const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume,
+                               &stop_requested};
     const ImpactResult r = run_impact(scene, bed.grains, springs, v0, per_impact, progress, cp);
     ++done;
     if (r.ended == "interrupted")
@@ -362,12 +377,24 @@ int run(const Arguments& a) {
                    {bed_path, bed.stats.height, bed.stats.packing_fraction});
       write_snapshot_vtk(stem, r);
     }
-    return fmt::format("| {:g} | {:.3f} | {:.3f} | {} | {:.3g} | {} | {}/{} | {:.1f} | {} |\n", v0,
-                       1e3 * r.depth, 1e3 * r.t_stop, r.ended, r.dt, r.steps, r.awake_at_end,
-                       r.particles, r.wall_seconds, stem + ".h5");
+    return fmt::format("| {:g} | {:.3f} | {:.3f} | {} | {:.3g} | {} | {}/{} | {:.1f} | {}{} |\n",
+                       v0, 1e3 * r.depth, 1e3 * r.t_stop, r.ended, r.dt, r.steps, r.awake_at_end,
+                       r.particles, r.wall_seconds, stem + ".h5",
+                       r.checkpoint_kept
+                           ? fmt::format(" (not at rest; {}.checkpoint kept: --resume with a "
+                                         "larger run.t_max extends it)",
+                                         stem)
+                           : std::string());
   };
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  std::size_t skipped = 0;
   if (side_by_side == 1) {
     for (double v0 : speeds) {
+      if (stop_requested) {
+        ++skipped;
+        continue;
+      }
       const std::string row = one(v0);
       if (chatty) std::cerr << "\r\033[K" << std::flush;
       fmt::print("{}", row);
@@ -382,6 +409,7 @@ int run(const Arguments& a) {
     for (int w = 0; w < side_by_side; ++w)
       pool.emplace_back([&] {
         for (std::size_t k; (k = next++) < speeds.size();) {
+          if (stop_requested) continue;  // the row stays empty: not started
           try {
             rows[k] = one(speeds[k]);
           } catch (...) {
@@ -394,7 +422,17 @@ int run(const Arguments& a) {
     for (std::size_t k = 0; k < speeds.size(); ++k) {
       if (errors[k]) std::rethrow_exception(errors[k]);
       fmt::print("{}", rows[k]);
+      skipped += rows[k].empty();
     }
+  }
+  if (stop_requested) {
+    std::fflush(stdout);
+    std::cerr << fmt::format(
+        "dem_run: stopped by signal {}: running impacts were checkpointed (--resume continues "
+        "them){}\n",
+        stop_signal.load(),
+        skipped > 0 ? fmt::format("; {} speed(s) not started", skipped) : std::string());
+    return 128 + stop_signal.load();
   }
   return 0;
 }
@@ -432,7 +470,10 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-every", a.checkpoint_every,
                  "write DIR/impact-v<v0>.checkpoint every this many wall-clock seconds (0: never)")
       ->capture_default_str();
-  app.add_flag("--resume", a.resume, "continue impacts from their checkpoints where present");
+  app.add_flag("--resume", a.resume,
+               "continue impacts from their checkpoints where present (left by --stop-at, "
+               "Ctrl-C/SIGTERM, a crash, or a long impact that reached run.t_max short of rest: "
+               "give a larger run.t_max to extend it)");
   app.add_option("--stop-at", a.stop_at,
                  "checkpoint and stop each impact at this time after first contact (s), e.g. for a "
                  "job time limit");

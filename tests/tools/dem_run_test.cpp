@@ -350,7 +350,12 @@ TEST_F(ThreadsDemRun, AnInterruptedAndResumedImpactEqualsAnUninterruptedOne) {
     ASSERT_TRUE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
     const auto second = run_tool(quoted(tool) + common + " --resume -j 1 -o " + quoted(dir_ / "b"));
     ASSERT_EQ(second.status, 0) << second.err;
-    EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
+    // It resumed from a checkpoint and ended at t_max short of rest: the checkpoint is kept
+    // for an extension (the next test), and the row says so.
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
+    EXPECT_NE(second.out.find("not at rest"), std::string::npos) << second.out;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "a" / "impact-v2.checkpoint"))
+        << "a short run that never checkpointed leaves nothing behind";
     auto fa = io::hdf5::open_read((dir_ / "a" / "impact-v2.h5").string());
     auto fb = io::hdf5::open_read((dir_ / "b" / "impact-v2.h5").string());
     ASSERT_TRUE(fa && fb);
@@ -361,6 +366,60 @@ TEST_F(ThreadsDemRun, AnInterruptedAndResumedImpactEqualsAnUninterruptedOne) {
     EXPECT_EQ(io::hdf5::read_double_attribute(fa, "steps"),
               io::hdf5::read_double_attribute(fb, "steps"));
   }
+}
+
+// A long run that ends at t_max short of rest keeps its checkpoint: --resume with a larger
+// run.t_max extends it to the same bits as a run given that t_max from the start. A SIGTERM
+// (a job limit, or Ctrl-C's SIGINT) checkpoints the running impact, writes no trace file and
+// exits with 128 + the signal; --resume continues it to the same bits.
+TEST_F(ThreadsDemRun, AnImpactEndedAtTMaxExtendsAndASignalledOneResumes) {
+  const std::string common =
+      " small -q --set bed.grains=300 --set run.min_particles_per_thread=1 -j 1";
+  const auto straight =
+      run_tool(quoted(tool) + common + " --set run.t_max=0.006 -o " + quoted(dir_ / "a"));
+  ASSERT_EQ(straight.status, 0) << straight.err;
+  ASSERT_NE(straight.out.find("t_max"), std::string::npos) << "still moving at 6 ms";
+  std::filesystem::create_directories(dir_ / "b");
+  std::filesystem::copy_file(dir_ / "a" / "bed.h5", dir_ / "b" / "bed.h5");
+  const std::string b = " -o " + quoted(dir_ / "b");
+  ASSERT_EQ(run_tool(quoted(tool) + common + " --set run.t_max=0.004 --stop-at 0.001" + b).status,
+            0);
+  const auto short_run = run_tool(quoted(tool) + common + " --set run.t_max=0.004 --resume" + b);
+  ASSERT_EQ(short_run.status, 0) << short_run.err;
+  ASSERT_TRUE(std::filesystem::exists(dir_ / "b" / "impact-v2.checkpoint"));
+  const auto extended = run_tool(quoted(tool) + common + " --set run.t_max=0.006 --resume" + b);
+  ASSERT_EQ(extended.status, 0) << extended.err;
+  auto same_trace = [&](const std::filesystem::path& x, const std::filesystem::path& y) {
+    auto fx = io::hdf5::open_read(x.string());
+    auto fy = io::hdf5::open_read(y.string());
+    ASSERT_TRUE(fx && fy);
+    for (const char* name : {"trace/t", "trace/z", "trace/v", "trace/F", "trace/contacts"})
+      EXPECT_EQ(io::hdf5::read_vector(fx, name), io::hdf5::read_vector(fy, name)) << name;
+    EXPECT_EQ(io::hdf5::read_double_attribute(fx, "steps"),
+              io::hdf5::read_double_attribute(fy, "steps"));
+  };
+  same_trace(dir_ / "a" / "impact-v2.h5", dir_ / "b" / "impact-v2.h5");
+
+  // The signal: a run to 40 ms (several seconds) stopped after half a second of impact.
+  std::filesystem::create_directories(dir_ / "c");
+  std::filesystem::copy_file(dir_ / "a" / "bed.h5", dir_ / "c" / "bed.h5");
+  const std::string c = common + " --set run.t_max=0.04 -o " + quoted(dir_ / "c");
+  {
+    std::ofstream script(dir_ / "signal.sh");
+    script << quoted(tool) << c << " & p=$!\nsleep 0.5\nkill -TERM $p\nwait $p\n";
+  }
+  const auto signalled = run_tool("sh " + quoted(dir_ / "signal.sh"));
+  ASSERT_EQ(signalled.status, 128 + 15) << signalled.out << signalled.err;
+  EXPECT_NE(signalled.err.find("stopped by signal 15"), std::string::npos) << signalled.err;
+  EXPECT_NE(signalled.out.find("interrupted"), std::string::npos) << signalled.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "c" / "impact-v2.h5"));
+  ASSERT_TRUE(std::filesystem::exists(dir_ / "c" / "impact-v2.checkpoint"));
+  ASSERT_EQ(run_tool(quoted(tool) + c + " --resume").status, 0);
+  std::filesystem::create_directories(dir_ / "d");
+  std::filesystem::copy_file(dir_ / "a" / "bed.h5", dir_ / "d" / "bed.h5");
+  ASSERT_EQ(
+      run_tool(quoted(tool) + common + " --set run.t_max=0.04 -o " + quoted(dir_ / "d")).status, 0);
+  same_trace(dir_ / "c" / "impact-v2.h5", dir_ / "d" / "impact-v2.h5");
 }
 
 }  // namespace
