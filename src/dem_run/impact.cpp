@@ -130,10 +130,6 @@ void fill_steps(ImpactResult& r, const dem::Engine& e, double t) {
   if (e.settings().adaptive_dt && e.steps() > 0) r.dt = t / static_cast<double>(e.steps());
 }
 
-}  // namespace
-
-namespace {
-
 // The engine of one impact: the bed's grains, the projectile at the bed's centre just touching
 // the grains under it and moving down at v0 (its id in `projectile`), the bed's springs restored
 // (grain ids are the bed's indices).
@@ -202,6 +198,11 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     r.F.push_back(e.contact_force(proj).z);
     r.contacts.push_back(e.contact_count(proj));
   };
+  auto save = [&] {  // the state after the latest sample, with the wall time so far
+    Loop saved = loop;
+    saved.wall_before = elapsed();
+    save_checkpoint(checkpoint.path, saved, r, e);
+  };
   if (r.t.empty()) sample(0.0);
   auto last_report = std::chrono::steady_clock::now();
   auto last_checkpoint = last_report;
@@ -228,9 +229,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     }
     if (t >= scene.run.t_max) {
       if (checkpointed) {
-        Loop saved = loop;
-        saved.wall_before = elapsed();
-        save_checkpoint(checkpoint.path, saved, r, e);
+        save();
         r.checkpoint_kept = true;
       }
       r.t_stop = t;
@@ -244,9 +243,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
           checkpoint.every_seconds > 0.0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint.every_seconds;
       if (stop_here || due) {
-        Loop saved = loop;
-        saved.wall_before = elapsed();
-        save_checkpoint(checkpoint.path, saved, r, e);
+        save();
         last_checkpoint = now;
         checkpointed = true;
         if (stop_here) {
