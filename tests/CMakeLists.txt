@@ -81,6 +81,9 @@ gtest_discover_tests(lammps_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TI
 # The paper-reproduction pipeline end to end on the small scene (about 3 minutes on one core).
 add_test(NAME ReproducePaperSmallScale COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/reproduce_paper_test.sh)
 set_tests_properties(ReproducePaperSmallScale PROPERTIES LABELS tools TIMEOUT 900)
+# Its predictive test (leave-one-out) on noise-free traces of a known model (about 10 s).
+add_test(NAME ReproducePaperHoldoutKnownModel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/holdout_test.sh)
+set_tests_properties(ReproducePaperHoldoutKnownModel PROPERTIES LABELS tools TIMEOUT 300)
 
 add_executable(reference_data_test tools/reference_data_test.cpp)
 target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)
