@@ -242,6 +242,13 @@ int main(int argc, char** argv) {
   for (const auto& e : ensembles) {
     const auto [d, sd] = stats(e.depth);
     const auto [t, st] = stats(e.t_stop);
+    if (&e == &ensembles.front()) {  // the reference: no difference to itself
+      fmt::print(
+          "| {} | {:.3f} ± {:.3f} | {:.1e} | reference | | {:.2f} ± {:.2f} | {:.1e} | reference | "
+          "{:.0f} |\n",
+          e.name, 1e3 * d, 1e3 * sd, sd / d, 1e3 * t, 1e3 * st, st / t, e.wall / n);
+      continue;
+    }
     const double se_d = std::sqrt((sd * sd + sd0 * sd0) / n);
     const double se_t = std::sqrt((st * st + st0 * st0) / n);
     fmt::print(

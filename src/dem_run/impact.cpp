@@ -65,10 +65,6 @@ Snapshot take_snapshot(const dem::Engine& e, double time, double axis_y, double 
   return s;
 }
 
-}  // namespace
-
-namespace {
-
 constexpr std::uint64_t kImpactMagic = 0x4749494d50434b32ull;  // "GIIMPCK2"
 
 // Everything an impact needs to continue: the loop's own state, the trace so far and the engine.
