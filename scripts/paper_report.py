@@ -275,22 +275,34 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     axes[0].legend(fontsize=8)
     for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
         if group:
-            axes[2].plot([i["v0"] for i in group], [i["t_stop"] * 1e3 for i in group], mark + "-",
-                         label=label)
+            line, = axes[2].plot([i["v0"] for i in group], [i["t_stop"] * 1e3 for i in group],
+                                 mark + "-", label=label)
+            # An impact that reached t_max has no stopping time: t_max is only a lower bound.
+            bound = [i for i in group if i["ended"] not in ("rest", "unknown")]
+            if bound:
+                axes[2].plot([i["v0"] for i in bound], [i["t_stop"] * 1e3 for i in bound], mark,
+                             mfc="white", mec=line.get_color(), ms=9,
+                             label=f"{label}: t_max, not at rest (lower bound)")
     axes[2].set(xlabel="$v_0$ (m/s)", ylabel="$t_{stop}$ (ms)", title="(b, inset) stopping time")
     axes[2].legend(fontsize=8)
     figure = save(fig, out, "fig2-dynamics.png")
     lines.append(f"![dynamics]({figure})\n")
-    fast = [i["t_stop"] for i in d10 if i["v0"] >= 2]
+    # Only impacts that came to rest have a stopping time; those that reached t_max are left out
+    # of the spread and named (their t_max is a lower bound).
+    fast = [i["t_stop"] for i in d10 if i["v0"] >= 2 and i["ended"] in ("rest", "unknown")]
+    bounds = [i for i in d10 if i["v0"] >= 2 and i["ended"] not in ("rest", "unknown")]
+    left_out = ("; left out, at t_max before rest: " + ", ".join(
+        f"{i['v0']:g} m/s (t_stop ≥ {i['t_stop'] * 1e3:.1f} ms)" for i in bounds)) if bounds else ""
     if len(fast) >= 2:
         spread = float(np.std(fast) / np.mean(fast))
         summary["t_stop_spread_v0_ge_2"] = spread
         verdict("t_stop nearly independent of v0 for v0 ≥ 2 m/s (D = 10 d_g)",
-                f"relative spread {spread:.1%} over {len(fast)} speeds", spread <= 0.1)
+                f"relative spread {spread:.1%} over {len(fast)} speeds at rest"
+                + (f" ({len(bounds)} more reached t_max)" if bounds else ""), spread <= 0.1)
         lines.append(
             f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
-            f"{spread:.1%}); at 1 m/s "
+            f"{spread:.1%} over the {len(fast)} impacts that came to rest{left_out}); at 1 m/s "
             + (f"{d10[0]['t_stop'] * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
     ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5
              if i["ended"] not in ("rest", "unknown")]
@@ -512,14 +524,16 @@ def read_holdout(out_dir, label):
 
 
 def holdout_scores(rows, dem):
-    """Relative errors of one form's left-out predictions against the DEM (inf: did not stop)."""
+    """Relative errors of one form's left-out predictions against the DEM (inf: did not stop).
+    Stopping times only against impacts that came to rest (at t_max the DEM has none)."""
     dd, dt = [], []
     for r in rows:
         i = dem[r["v0"]]
         ok = r["end"] == "stopped"
         dd.append(abs(r["depth"] / i["depth"] - 1) if ok else math.inf)
-        dt.append(abs(r["t_stop"] / i["t_stop"] - 1) if ok else math.inf)
-    return dd, dt
+        if i["ended"] in ("rest", "unknown"):
+            dt.append(abs(r["t_stop"] / i["t_stop"] - 1) if ok else math.inf)
+    return dd, dt or [math.nan]
 
 
 def holdout_table(out_dir, group, label, summary, lines):
@@ -555,7 +569,8 @@ def holdout_table(out_dir, group, label, summary, lines):
         if missed:
             cells = f"{missed} of {len(dd)} predictions do not stop (z_max or t_max) | – | –"
         else:
-            cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {np.mean(dt):.1%}"
+            mean_t = f"{np.mean(dt):.1%}" if math.isfinite(np.mean(dt)) else "– (none at rest)"
+            cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {mean_t}"
         lines.append(f"| {k} | {cells} | {'lowest BIC of the joint fit' if k == bic else ''} |")
     lines += ["", f"The best out-of-sample form, {best}, speed by speed:\n",
               "| v0 left out (m/s) | predicted depth (mm) | DEM (mm) | difference | predicted t_stop "
@@ -566,9 +581,12 @@ def holdout_table(out_dir, group, label, summary, lines):
             lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "
                          f"| {i['t_stop'] * 1e3:.1f} | – |")
             continue
+        at_rest = i["ended"] in ("rest", "unknown")
+        dem_t = f"{i['t_stop'] * 1e3:.1f}" if at_rest else f"≥ {i['t_stop'] * 1e3:.1f} (t_max)"
+        diff_t = f"{r['t_stop'] / i['t_stop'] - 1:+.1%}" if at_rest else "–"
         lines.append(f"| {r['v0']:g} | {r['depth'] * 1e3:.2f} | {i['depth'] * 1e3:.2f} | "
                      f"{r['depth'] / i['depth'] - 1:+.1%} | {r['t_stop'] * 1e3:.1f} | "
-                     f"{i['t_stop'] * 1e3:.1f} | {r['t_stop'] / i['t_stop'] - 1:+.1%} |")
+                     f"{dem_t} | {diff_t} |")
     lines.append("")
     # JSON has no infinity: a form whose prediction did not stop gets null.
     clean = lambda x: x if math.isfinite(x) else None
