@@ -82,9 +82,10 @@ def load_reference_trace(path):
             "diameter": number("diameter"), "g": number("g", 9.81), "depth": number("depth"),
             "t_stop": number("t_stop"), "ended": meta.get("ended", "unknown"),
             "wall": number("wall_seconds"), "scene": "", "from_reference": True,
-            "snapshots": []}
+            "stop_ratio": number("stop_ratio", 1e-3), "snapshots": []}
     for key in ("t", "z", "v", "F", "F_avg"):
         item[key] = data[key]
+    add_halt(item)
     chains = path[:-len(".csv")] + CHAINS_SUFFIX
     if os.path.exists(chains):
         _, c = read_commented_csv(chains)
@@ -135,7 +136,8 @@ def load_impacts(folder, reference=None, label=None):
                             "fn": s["contacts/normal_force"][:],
                         }
                     )
-        out.append(item)
+        item["stop_ratio"] = stop_ratio_of(item["scene"])
+        out.append(add_halt(item))
     have = {i["v0"] for i in out}
     if reference and label:
         for path in glob.glob(os.path.join(reference, "traces", f"{label}-v*.csv")):
@@ -145,6 +147,32 @@ def load_impacts(folder, reference=None, label=None):
             if item["v0"] not in have:
                 out.append(item)
     return sorted(out, key=lambda i: i["v0"])
+
+
+def stop_ratio_of(scene_text, default=1e-3):
+    """run.stop_ratio of the scene TOML stored in the files (the paper's 1e-3 if absent)."""
+    try:
+        return float(tomllib.loads(scene_text)["run"]["stop_ratio"])
+    except (KeyError, tomllib.TOMLDecodeError, TypeError, ValueError):
+        return default
+
+
+def add_halt(item):
+    """The stopping time and depth the figures use. An impact at rest has dem_run's t_stop (the
+    speed fell below stop_ratio v0 and stayed there). One that reached t_max may still have halted:
+    its speed fell below the threshold, and then the bed, relaxing, lifted the ball slowly (on the
+    paper bed at 4 and 5 m/s, by ~0.2 mm at 5-13 mm/s over 20 ms). Its halt is that first time
+    below the threshold; with none, t_max stays a lower bound (t_halt None)."""
+    if item["ended"] in ("rest", "unknown"):
+        item["t_halt"], item["depth_halt"] = item["t_stop"], item["depth"]
+        return item
+    below = np.flatnonzero(np.abs(item["v"]) < item["stop_ratio"] * item["v0"])
+    if below.size:
+        k = int(below[0])
+        item["t_halt"], item["depth_halt"] = float(item["t"][k]), float(item["z"][k])
+    else:
+        item["t_halt"], item["depth_halt"] = None, None
+    return item
 
 
 def grain_material(scene_text):
@@ -273,41 +301,59 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     axes[0].set(xlabel="t (s)", ylabel="z (mm)", title="(a) depth")
     axes[1].set(xlabel="t (s)", ylabel="v (m/s)", title="(b) speed")
     axes[0].legend(fontsize=8)
+    # The stopping time of each impact (add_halt): dem_run's t_stop at rest, the halt of one that
+    # reached t_max after halting; t_max itself, a lower bound, for one that never halted.
+    stop_of = lambda i: i["t_halt"] if i["t_halt"] is not None else i["t_stop"]  # noqa: E731
     for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
         if group:
-            line, = axes[2].plot([i["v0"] for i in group], [i["t_stop"] * 1e3 for i in group],
+            line, = axes[2].plot([i["v0"] for i in group], [stop_of(i) * 1e3 for i in group],
                                  mark + "-", label=label)
-            # An impact that reached t_max has no stopping time: t_max is only a lower bound.
-            bound = [i for i in group if i["ended"] not in ("rest", "unknown")]
-            if bound:
-                axes[2].plot([i["v0"] for i in bound], [i["t_stop"] * 1e3 for i in bound], mark,
+            lifted = [i for i in group if i["ended"] not in ("rest", "unknown") and i["t_halt"]]
+            bound = [i for i in group if i["t_halt"] is None]
+            if lifted:
+                axes[2].plot([i["v0"] for i in lifted], [stop_of(i) * 1e3 for i in lifted], mark,
                              mfc="white", mec=line.get_color(), ms=9,
-                             label=f"{label}: t_max, not at rest (lower bound)")
+                             label=f"{label}: halted, lifted by t_max")
+            if bound:
+                axes[2].plot([i["v0"] for i in bound], [i["t_stop"] * 1e3 for i in bound], "^",
+                             mfc="white", mec=line.get_color(), ms=9,
+                             label=f"{label}: not halted (t_max, bound)")
     axes[2].set(xlabel="$v_0$ (m/s)", ylabel="$t_{stop}$ (ms)", title="(b, inset) stopping time")
-    axes[2].legend(fontsize=8)
+    axes[2].legend(fontsize=7, loc="upper right")
     figure = save(fig, out, "fig2-dynamics.png")
     lines.append(f"![dynamics]({figure})\n")
-    # Only impacts that came to rest have a stopping time; those that reached t_max are left out
-    # of the spread and named (their t_max is a lower bound).
-    fast = [i["t_stop"] for i in d10 if i["v0"] >= 2 and i["ended"] in ("rest", "unknown")]
-    bounds = [i for i in d10 if i["v0"] >= 2 and i["ended"] not in ("rest", "unknown")]
-    left_out = ("; left out, at t_max before rest: " + ", ".join(
+    # Only impacts that halted have a stopping time; those that never did are left out of the
+    # spread and named (their t_max is a lower bound).
+    fast = [stop_of(i) for i in d10 if i["v0"] >= 2 and i["t_halt"] is not None]
+    bounds = [i for i in d10 if i["v0"] >= 2 and i["t_halt"] is None]
+    lifted = [i for i in d10 + d5 if i["ended"] not in ("rest", "unknown") and i["t_halt"]]
+    left_out = ("; left out, never below the threshold by t_max: " + ", ".join(
         f"{i['v0']:g} m/s (t_stop ≥ {i['t_stop'] * 1e3:.1f} ms)" for i in bounds)) if bounds else ""
     if len(fast) >= 2:
         spread = float(np.std(fast) / np.mean(fast))
         summary["t_stop_spread_v0_ge_2"] = spread
         verdict("t_stop nearly independent of v0 for v0 ≥ 2 m/s (D = 10 d_g)",
-                f"relative spread {spread:.1%} over {len(fast)} speeds at rest"
-                + (f" ({len(bounds)} more reached t_max)" if bounds else ""), spread <= 0.1)
+                f"relative spread {spread:.1%} over {len(fast)} speeds"
+                + (f" ({len(bounds)} more never halted by t_max)" if bounds else ""), spread <= 0.1)
         lines.append(
             f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
-            f"{spread:.1%} over the {len(fast)} impacts that came to rest{left_out}); at 1 m/s "
-            + (f"{d10[0]['t_stop'] * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
-    ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5
-             if i["ended"] not in ("rest", "unknown")]
+            f"{spread:.1%}{left_out}); at 1 m/s "
+            + (f"{stop_of(d10[0]) * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
+    if lifted:
+        lines.append(
+            "Halted, then lifted: " + "; ".join(
+                f"{i['v0']:g} m/s ({'D = 10' if i in d10 else 'D = 5'} d_g) fell below "
+                f"{i['stop_ratio']:g} v0 at {i['t_halt'] * 1e3:.1f} ms at {i['depth_halt'] * 1e3:.2f} mm, "
+                f"then rose by {(i['depth_halt'] - i['depth']) * 1e6:.0f} µm by t_max = "
+                f"{i['t_stop'] * 1e3:.1f} ms"
+                for i in lifted)
+            + ". The bed, compressed under the ball, relaxes and lifts it slowly (a few mm/s), "
+            "so the rest test (below the threshold for the scene's hold time) is not met; the "
+            "halt is its stopping time here, and its final depth is the depth.\n")
+    ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5 if i["t_halt"] is None]
     if ended:
-        lines.append("Impacts that reached t_max before rest: " + ", ".join(ended) + ".\n")
+        lines.append("Impacts that reached t_max without halting: " + ", ".join(ended) + ".\n")
     five = [i for i in d10 if i["v0"] == 5.0] or d10[len(d10) // 2:len(d10) // 2 + 1]
     if five:
         i = five[0]
@@ -525,14 +571,14 @@ def read_holdout(out_dir, label):
 
 def holdout_scores(rows, dem):
     """Relative errors of one form's left-out predictions against the DEM (inf: did not stop).
-    Stopping times only against impacts that came to rest (at t_max the DEM has none)."""
+    Stopping times only against impacts that halted (add_halt); one that never did has none."""
     dd, dt = [], []
     for r in rows:
         i = dem[r["v0"]]
         ok = r["end"] == "stopped"
         dd.append(abs(r["depth"] / i["depth"] - 1) if ok else math.inf)
-        if i["ended"] in ("rest", "unknown"):
-            dt.append(abs(r["t_stop"] / i["t_stop"] - 1) if ok else math.inf)
+        if i["t_halt"] is not None:
+            dt.append(abs(r["t_stop"] / i["t_halt"] - 1) if ok else math.inf)
     return dd, dt or [math.nan]
 
 
@@ -579,11 +625,11 @@ def holdout_table(out_dir, group, label, summary, lines):
         i = dem[r["v0"]]
         if r["end"] != "stopped":
             lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "
-                         f"| {i['t_stop'] * 1e3:.1f} | – |")
+                         f"| {(i['t_halt'] or i['t_stop']) * 1e3:.1f} | – |")
             continue
-        at_rest = i["ended"] in ("rest", "unknown")
-        dem_t = f"{i['t_stop'] * 1e3:.1f}" if at_rest else f"≥ {i['t_stop'] * 1e3:.1f} (t_max)"
-        diff_t = f"{r['t_stop'] / i['t_stop'] - 1:+.1%}" if at_rest else "–"
+        halted = i["t_halt"] is not None
+        dem_t = f"{i['t_halt'] * 1e3:.1f}" if halted else f"≥ {i['t_stop'] * 1e3:.1f} (t_max)"
+        diff_t = f"{r['t_stop'] / i['t_halt'] - 1:+.1%}" if halted else "–"
         lines.append(f"| {r['v0']:g} | {r['depth'] * 1e3:.2f} | {i['depth'] * 1e3:.2f} | "
                      f"{r['depth'] / i['depth'] - 1:+.1%} | {r['t_stop'] * 1e3:.1f} | "
                      f"{dem_t} | {diff_t} |")
@@ -681,7 +727,8 @@ def main():
         lines += [f"| {r['part']} | {r['item']} | {r['seconds']} | {r['finished']} |" for r in rows]
         lines.append("")
     summary["impacts"] = [{"D": i["diameter"], "v0": i["v0"], "depth": i["depth"],
-                           "t_stop": i["t_stop"], "ended": i["ended"], "wall_seconds": i["wall"]}
+                           "t_stop": i["t_stop"], "ended": i["ended"], "t_halt": i["t_halt"],
+                           "wall_seconds": i["wall"]}
                           for i in d10 + d5]
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=1)
@@ -738,7 +785,8 @@ def write_reference(ref, out, d10, d5, blocks):
             with open(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), "w") as fh:
                 fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
                          f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
-                         f"# t_stop={i['t_stop']!r}\n# sample_interval={dt!r}\n"
+                         f"# t_stop={i['t_stop']!r}\n# stop_ratio={i['stop_ratio']!r}\n"
+                         f"# sample_interval={dt!r}\n"
                          f"# ended={i['ended']}\n# wall_seconds={i['wall']!r}\n"
                          f"# source={os.path.basename(i['path'])}, block means of {n} samples\n")
                 fh.write("t,z,v,F,F_avg,duration\n")
