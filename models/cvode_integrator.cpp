@@ -270,13 +270,16 @@ ImpactResult CvodeIntegrator::integrate(const PonceletModel& model, double v0,
   // Samples at t = 0 from the initial state (the interpolant exists only after a step).
   if (samples)
     while (next < times.size() && times[next] <= 0.0) record(times[next++], 0.0, v0, false);
+  // Without samples CVODE runs on its own to the next root or t_max (CV_NORMAL): one call per
+  // regime, not one per step. With samples each step returns, to be sampled (record_due).
+  const int task = samples && next < times.size() ? CV_ONE_STEP : CV_NORMAL;
   for (;;) {
-    const int flag = CVode(s.mem, limits.max_time, s.y, &t, CV_ONE_STEP);
-    s.throw_if_failed(flag, "CVode", t);
+    const int flag = CVode(s.mem, limits.max_time, s.y, &t, task);
+    if (flag != CV_TOO_MUCH_WORK) s.throw_if_failed(flag, "CVode", t);
     long steps = 0;
     CVodeGetNumSteps(s.mem, &steps);
     result.steps = steps_before_call + steps;
-    if (result.steps > options_.max_steps)
+    if (result.steps > options_.max_steps || flag == CV_TOO_MUCH_WORK)
       throw std::runtime_error(
           "CVode: more than " + std::to_string(options_.max_steps) +
           " steps before t = " + std::to_string(t) + " s" +
