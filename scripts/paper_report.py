@@ -137,6 +137,10 @@ def load_impacts(folder, reference=None, label=None):
                         }
                     )
         item["stop_ratio"] = stop_ratio_of(item["scene"])
+        with h5py.File(path, "r") as f:
+            halt = attr(f, "t_halt")
+            item["t_halt_file"] = float(halt) if halt is not None else None
+            item["depth_halt_file"] = float(attr(f, "depth_halt", math.nan))
         out.append(add_halt(item))
     have = {i["v0"] for i in out}
     if reference and label:
@@ -165,6 +169,9 @@ def add_halt(item):
     below the threshold; with none, t_max stays a lower bound (t_halt None)."""
     if item["ended"] in ("rest", "unknown"):
         item["t_halt"], item["depth_halt"] = item["t_stop"], item["depth"]
+        return item
+    if item.get("t_halt_file") is not None:  # dem_run's own (the first sample also touching)
+        item["t_halt"], item["depth_halt"] = item["t_halt_file"], item["depth_halt_file"]
         return item
     below = np.flatnonzero(np.abs(item["v"]) < item["stop_ratio"] * item["v0"])
     if below.size:

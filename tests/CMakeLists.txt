@@ -55,7 +55,7 @@ target_link_libraries(dem_test PRIVATE gi::dem gi_warnings GTest::gtest_main)
 # a 24 s test pass 300 s that way), and they wait passively rather than spin.
 gi_discover_thread_split(dem_test unit 300)
 
-add_executable(dem_run_test dem_run/scene_test.cpp)
+add_executable(dem_run_test dem_run/scene_test.cpp dem_run/impact_rules_test.cpp)
 target_link_libraries(dem_run_test PRIVATE gi_dem_run gi_warnings GTest::gtest_main)
 gtest_discover_tests(dem_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 

@@ -47,6 +47,15 @@ void set_depth_at_stop(ImpactResult& r) {
     }
 }
 
+void set_halt(ImpactResult& r, double threshold) {
+  r.t_halt = -1.0, r.depth_halt = 0.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    if (std::abs(r.v[k]) < threshold && r.contacts[k] > 0) {
+      r.t_halt = r.t[k], r.depth_halt = r.z[k];
+      return;
+    }
+}
+
 namespace {
 
 Snapshot take_snapshot(const dem::Engine& e, double time, double axis_y, double slab) {
@@ -269,6 +278,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     }
   }
   set_depth_at_stop(r);  // the sample where the speed first stayed below the threshold
+  set_halt(r, scene.run.stop_ratio * v0);
   r.F_avg = time_average(r.t, r.F, scene.output.force_window);
   r.steps = e.steps();
   r.awake_at_end = e.awake_count();

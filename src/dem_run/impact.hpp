@@ -25,6 +25,11 @@ struct ImpactResult {
   std::vector<double> t, z, v, F, F_avg;  // s, m, m/s, N (z, v down; F resists the motion)
   std::vector<double> contacts;           // projectile contacts per sample
   double depth = 0.0, t_stop = 0.0;
+  // The halt: the first sample below the rest threshold while touching grains, and z there (−1:
+  // never). At rest it is t_stop or earlier (the speed may rise above the threshold again); at
+  // t_max it says when the ball stopped penetrating (on the paper bed a relaxing bed can lift a
+  // halted ball faster than the threshold for good).
+  double t_halt = -1.0, depth_halt = 0.0;
   std::string ended;               // "rest", "t_max" or "interrupted"
   bool checkpoint_kept = false;    // ended at t_max short of rest, its checkpoint kept to extend
   std::string engine = "dem_run";  // or "lammps"
@@ -52,6 +57,9 @@ bool rest_reached(double t, double speed, double contacts, double threshold, dou
                   double& below_since);
 // The depth at t_stop (the first sample at or after it); fills r.depth.
 void set_depth_at_stop(ImpactResult& r);
+// The halt (t_halt, depth_halt) from the trace: the first sample with |v| < threshold and a
+// contact.
+void set_halt(ImpactResult& r, double threshold);
 
 // Centred moving average of F over `window` seconds (samples at spacing dt_sample).
 std::vector<double> time_average(const std::vector<double>& t, const std::vector<double>& f,

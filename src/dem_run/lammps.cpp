@@ -398,6 +398,7 @@ ImpactResult read_impact(const Deck& deck, const Scene& scene, double v0) {
   }
   if (r.ended != "rest") r.t_stop = r.t.back();
   set_depth_at_stop(r);
+  set_halt(r, scene.run.stop_ratio * v0);
   r.F_avg = time_average(r.t, r.F, scene.output.force_window);
   r.steps = std::lround(r.t.back() / deck.dt);
   return r;

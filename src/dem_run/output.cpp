@@ -35,6 +35,10 @@ void write_impact(const std::string& path, const ImpactResult& r, const Scene& s
     h5::write_attribute(file, "g", r.gravity);
     h5::write_attribute(file, "depth", r.depth);
     h5::write_attribute(file, "t_stop", r.t_stop);
+    if (r.t_halt >= 0.0) {  // only when it halted: no placeholder value
+      h5::write_attribute(file, "t_halt", r.t_halt);
+      h5::write_attribute(file, "depth_halt", r.depth_halt);
+    }
     h5::write_attribute(file, "ended", r.ended);
     h5::write_attribute(file, "engine", r.engine);
     h5::write_attribute(file, "dt", r.dt);

@@ -78,6 +78,14 @@ Outcome small_impact(const std::filesystem::path& dir, unsigned seed) {
   o.depth = io::hdf5::read_double_attribute(file, "depth");
   o.t_stop = io::hdf5::read_double_attribute(file, "t_stop");
   EXPECT_EQ(io::hdf5::read_string_attribute(file, "ended"), "rest");
+  // At rest it had halted: the first sample below the threshold while touching, at or before
+  // t_stop, and the depth there within the ball's last creep of the final depth.
+  EXPECT_TRUE(io::hdf5::has_attribute(file, "t_halt"));
+  if (io::hdf5::has_attribute(file, "t_halt")) {
+    EXPECT_GT(io::hdf5::read_double_attribute(file, "t_halt"), 0.0);
+    EXPECT_LE(io::hdf5::read_double_attribute(file, "t_halt"), o.t_stop);
+    EXPECT_NEAR(io::hdf5::read_double_attribute(file, "depth_halt"), o.depth, 0.1 * o.depth);
+  }
   // The trace is what poncelet_fit reads.
   const fitting::Trace t = io::read_trace((dir / "impact-v2.h5").string());
   EXPECT_DOUBLE_EQ(t.v0, 2.0);
