@@ -242,20 +242,19 @@ int main(int argc, char** argv) {
   for (const auto& e : ensembles) {
     const auto [d, sd] = stats(e.depth);
     const auto [t, st] = stats(e.t_stop);
-    if (&e == &ensembles.front()) {  // the reference: no difference to itself
-      fmt::print(
-          "| {} | {:.3f} ± {:.3f} | {:.1e} | reference | | {:.2f} ± {:.2f} | {:.1e} | reference | "
-          "{:.0f} |\n",
-          e.name, 1e3 * d, 1e3 * sd, sd / d, 1e3 * t, 1e3 * st, st / t, e.wall / n);
-      continue;
-    }
+    // The first case is the reference: no difference to itself.
+    const bool reference = &e == &ensembles.front();
     const double se_d = std::sqrt((sd * sd + sd0 * sd0) / n);
     const double se_t = std::sqrt((st * st + st0 * st0) / n);
-    fmt::print(
-        "| {} | {:.3f} ± {:.3f} | {:.1e} | {:+.3f} ± {:.3f} | {:+.1e} | {:.2f} ± {:.2f} | {:.1e} | "
-        "{:+.2f} ± {:.2f} | {:.0f} |\n",
-        e.name, 1e3 * d, 1e3 * sd, sd / d, 1e3 * (d - d0), 1e3 * se_d, d / d0 - 1.0, 1e3 * t,
-        1e3 * st, st / t, 1e3 * (t - t0), 1e3 * se_t, e.wall / n);
+    const std::string depth_diff =
+        reference
+            ? "reference | "
+            : fmt::format("{:+.3f} ± {:.3f} | {:+.1e}", 1e3 * (d - d0), 1e3 * se_d, d / d0 - 1.0);
+    const std::string t_stop_diff =
+        reference ? "reference" : fmt::format("{:+.2f} ± {:.2f}", 1e3 * (t - t0), 1e3 * se_t);
+    fmt::print("| {} | {:.3f} ± {:.3f} | {:.1e} | {} | {:.2f} ± {:.2f} | {:.1e} | {} | {:.0f} |\n",
+               e.name, 1e3 * d, 1e3 * sd, sd / d, depth_diff, 1e3 * t, 1e3 * st, st / t,
+               t_stop_diff, e.wall / n);
   }
   return 0;
 }

@@ -82,7 +82,9 @@ def load_reference_trace(path):
             "diameter": number("diameter"), "g": number("g", 9.81), "depth": number("depth"),
             "t_stop": number("t_stop"), "ended": meta.get("ended", "unknown"),
             "wall": number("wall_seconds"), "scene": "", "from_reference": True,
-            "stop_ratio": number("stop_ratio", 1e-3), "snapshots": []}
+            "stop_ratio": number("stop_ratio", 1e-3), "snapshots": [],
+            "t_halt": number("t_halt") if "t_halt" in meta else None,
+            "depth_halt": number("depth_halt") if "depth_halt" in meta else None}
     for key in ("t", "z", "v", "F", "F_avg"):
         item[key] = data[key]
     add_halt(item)
@@ -116,6 +118,9 @@ def load_impacts(folder, reference=None, label=None):
                 "ended": attr(f, "ended"),
                 "wall": float(attr(f, "wall_seconds", math.nan)),
                 "scene": attr(f, "scene", ""),
+                # dem_run's halt, when it wrote one (files from before it did: add_halt)
+                "t_halt": float(attr(f, "t_halt")) if "t_halt" in f.attrs else None,
+                "depth_halt": float(attr(f, "depth_halt")) if "depth_halt" in f.attrs else None,
                 "t": tr["t"][:],
                 "z": tr["z"][:],
                 "v": tr["v"][:],
@@ -137,10 +142,6 @@ def load_impacts(folder, reference=None, label=None):
                         }
                     )
         item["stop_ratio"] = stop_ratio_of(item["scene"])
-        with h5py.File(path, "r") as f:
-            halt = attr(f, "t_halt")
-            item["t_halt_file"] = float(halt) if halt is not None else None
-            item["depth_halt_file"] = float(attr(f, "depth_halt", math.nan))
         out.append(add_halt(item))
     have = {i["v0"] for i in out}
     if reference and label:
@@ -165,21 +166,28 @@ def add_halt(item):
     """The stopping time and depth the figures use. An impact at rest has dem_run's t_stop (the
     speed fell below stop_ratio v0 and stayed there). One that reached t_max may still have halted:
     its speed fell below the threshold, and then the bed, relaxing, lifted the ball slowly (on the
-    paper bed at 4 and 5 m/s, by ~0.2 mm at 5-13 mm/s over 20 ms). Its halt is that first time
-    below the threshold; with none, t_max stays a lower bound (t_halt None)."""
+    paper bed at 4-6 m/s, by up to ~0.2 mm at 5-13 mm/s). dem_run writes that halt (t_halt,
+    depth_halt: the first sample below the threshold while touching); for files written before it
+    did, it is taken from the trace here (the first sample below the threshold). With none, t_max
+    stays a lower bound (t_halt None)."""
     if item["ended"] in ("rest", "unknown"):
         item["t_halt"], item["depth_halt"] = item["t_stop"], item["depth"]
-        return item
-    if item.get("t_halt_file") is not None:  # dem_run's own (the first sample also touching)
-        item["t_halt"], item["depth_halt"] = item["t_halt_file"], item["depth_halt_file"]
-        return item
-    below = np.flatnonzero(np.abs(item["v"]) < item["stop_ratio"] * item["v0"])
-    if below.size:
-        k = int(below[0])
-        item["t_halt"], item["depth_halt"] = float(item["t"][k]), float(item["z"][k])
-    else:
-        item["t_halt"], item["depth_halt"] = None, None
+    elif item.get("t_halt") is None:
+        below = np.flatnonzero(np.abs(item["v"]) < item["stop_ratio"] * item["v0"])
+        k = int(below[0]) if below.size else None
+        item["t_halt"] = float(item["t"][k]) if k is not None else None
+        item["depth_halt"] = float(item["z"][k]) if k is not None else None
     return item
+
+
+def stop_time(i):
+    """The stopping time of an impact (add_halt): its halt, or t_max, a lower bound, without one."""
+    return i["t_halt"] if i["t_halt"] is not None else i["t_stop"]
+
+
+def lifted(i):
+    """Reached t_max after halting: the bed lifted the halted ball faster than the threshold."""
+    return i["ended"] not in ("rest", "unknown") and i["t_halt"] is not None
 
 
 def grain_material(scene_text):
@@ -308,17 +316,15 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     axes[0].set(xlabel="t (s)", ylabel="z (mm)", title="(a) depth")
     axes[1].set(xlabel="t (s)", ylabel="v (m/s)", title="(b) speed")
     axes[0].legend(fontsize=8)
-    # The stopping time of each impact (add_halt): dem_run's t_stop at rest, the halt of one that
-    # reached t_max after halting; t_max itself, a lower bound, for one that never halted.
-    stop_of = lambda i: i["t_halt"] if i["t_halt"] is not None else i["t_stop"]  # noqa: E731
     for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
         if group:
-            line, = axes[2].plot([i["v0"] for i in group], [stop_of(i) * 1e3 for i in group],
+            line, = axes[2].plot([i["v0"] for i in group], [stop_time(i) * 1e3 for i in group],
                                  mark + "-", label=label)
-            lifted = [i for i in group if i["ended"] not in ("rest", "unknown") and i["t_halt"]]
+            halted_late = [i for i in group if lifted(i)]
             bound = [i for i in group if i["t_halt"] is None]
-            if lifted:
-                axes[2].plot([i["v0"] for i in lifted], [stop_of(i) * 1e3 for i in lifted], mark,
+            if halted_late:
+                axes[2].plot([i["v0"] for i in halted_late], [stop_time(i) * 1e3 for i in halted_late],
+                             mark,
                              mfc="white", mec=line.get_color(), ms=9,
                              label=f"{label}: halted, lifted by t_max")
             if bound:
@@ -331,9 +337,9 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     lines.append(f"![dynamics]({figure})\n")
     # Only impacts that halted have a stopping time; those that never did are left out of the
     # spread and named (their t_max is a lower bound).
-    fast = [stop_of(i) for i in d10 if i["v0"] >= 2 and i["t_halt"] is not None]
+    fast = [stop_time(i) for i in d10 if i["v0"] >= 2 and i["t_halt"] is not None]
     bounds = [i for i in d10 if i["v0"] >= 2 and i["t_halt"] is None]
-    lifted = [i for i in d10 + d5 if i["ended"] not in ("rest", "unknown") and i["t_halt"]]
+    halted_late = [i for i in d10 + d5 if lifted(i)]
     left_out = ("; left out, never below the threshold by t_max: " + ", ".join(
         f"{i['v0']:g} m/s (t_stop ≥ {i['t_stop'] * 1e3:.1f} ms)" for i in bounds)) if bounds else ""
     if len(fast) >= 2:
@@ -346,15 +352,15 @@ def fig2_dynamics(d10, d5, out, summary, lines):
             f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
             f"{spread:.1%}{left_out}); at 1 m/s "
-            + (f"{stop_of(d10[0]) * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
-    if lifted:
+            + (f"{stop_time(d10[0]) * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
+    if halted_late:
         lines.append(
             "Halted, then lifted: " + "; ".join(
                 f"{i['v0']:g} m/s ({'D = 10' if i in d10 else 'D = 5'} d_g) fell below "
                 f"{i['stop_ratio']:g} v0 at {i['t_halt'] * 1e3:.1f} ms at {i['depth_halt'] * 1e3:.2f} mm, "
                 f"then rose by {(i['depth_halt'] - i['depth']) * 1e6:.0f} µm by t_max = "
                 f"{i['t_stop'] * 1e3:.1f} ms"
-                for i in lifted)
+                for i in halted_late)
             + ". The bed, compressed under the ball, relaxes and lifts it slowly (a few mm/s), "
             "so the rest test (below the threshold for the scene's hold time) is not met; the "
             "halt is its stopping time here, and its final depth is the depth.\n")
@@ -622,7 +628,7 @@ def holdout_table(out_dir, group, label, summary, lines):
         if missed:
             cells = f"{missed} of {len(dd)} predictions do not stop (z_max or t_max) | – | –"
         else:
-            mean_t = f"{np.mean(dt):.1%}" if math.isfinite(np.mean(dt)) else "– (none at rest)"
+            mean_t = f"{np.mean(dt):.1%}" if math.isfinite(np.mean(dt)) else "– (none halted)"
             cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {mean_t}"
         lines.append(f"| {k} | {cells} | {'lowest BIC of the joint fit' if k == bic else ''} |")
     lines += ["", f"The best out-of-sample form, {best}, speed by speed:\n",
@@ -632,7 +638,7 @@ def holdout_table(out_dir, group, label, summary, lines):
         i = dem[r["v0"]]
         if r["end"] != "stopped":
             lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "
-                         f"| {(i['t_halt'] or i['t_stop']) * 1e3:.1f} | – |")
+                         f"| {stop_time(i) * 1e3:.1f} | – |")
             continue
         halted = i["t_halt"] is not None
         dem_t = f"{i['t_halt'] * 1e3:.1f}" if halted else f"≥ {i['t_stop'] * 1e3:.1f} (t_max)"
@@ -793,6 +799,8 @@ def write_reference(ref, out, d10, d5, blocks):
                 fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
                          f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
                          f"# t_stop={i['t_stop']!r}\n# stop_ratio={i['stop_ratio']!r}\n"
+                         + (f"# t_halt={i['t_halt']!r}\n# depth_halt={i['depth_halt']!r}\n"
+                            if lifted(i) else "") +
                          f"# sample_interval={dt!r}\n"
                          f"# ended={i['ended']}\n# wall_seconds={i['wall']!r}\n"
                          f"# source={os.path.basename(i['path'])}, block means of {n} samples\n")

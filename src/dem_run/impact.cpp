@@ -28,9 +28,13 @@ std::vector<double> time_average(const std::vector<double>& t, const std::vector
   return out;
 }
 
+bool below_threshold(double speed, double contacts, double threshold) {
+  return speed < threshold && contacts > 0;
+}
+
 bool rest_reached(double t, double speed, double contacts, double threshold, double hold,
                   double& below_since) {
-  if (!(speed < threshold && contacts > 0)) {
+  if (!below_threshold(speed, contacts, threshold)) {
     below_since = -1.0;
     return false;
   }
@@ -50,7 +54,7 @@ void set_depth_at_stop(ImpactResult& r) {
 void set_halt(ImpactResult& r, double threshold) {
   r.t_halt = -1.0, r.depth_halt = 0.0;
   for (std::size_t k = 0; k < r.t.size(); ++k)
-    if (std::abs(r.v[k]) < threshold && r.contacts[k] > 0) {
+    if (below_threshold(std::abs(r.v[k]), r.contacts[k], threshold)) {
       r.t_halt = r.t[k], r.depth_halt = r.z[k];
       return;
     }

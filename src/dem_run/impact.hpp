@@ -49,6 +49,9 @@ struct ImpactProgress {
   double dt = 0.0;                       // the step now, with the adaptive step (else 0)
 };
 
+// One sample is slow enough to count towards rest: |v| below `threshold` while the projectile
+// touches grains (a bounce apex in free flight is slow too). The rest test and the halt share it.
+bool below_threshold(double speed, double contacts, double threshold);
 // The stop rule, one sample at a time: at rest once |v| has stayed below `threshold` while the
 // projectile touches grains (a bounce apex in free flight is slow too) for `hold` seconds.
 // `below_since` carries the state (−1: not below); returns true when at rest, t_stop then being
@@ -57,8 +60,7 @@ bool rest_reached(double t, double speed, double contacts, double threshold, dou
                   double& below_since);
 // The depth at t_stop (the first sample at or after it); fills r.depth.
 void set_depth_at_stop(ImpactResult& r);
-// The halt (t_halt, depth_halt) from the trace: the first sample with |v| < threshold and a
-// contact.
+// The halt (t_halt, depth_halt) from the trace: the first sample below_threshold.
 void set_halt(ImpactResult& r, double threshold);
 
 // Centred moving average of F over `window` seconds (samples at spacing dt_sample).

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "models/cvode_integrator.hpp"
 #include "models/depth_space_solver.hpp"
@@ -104,6 +105,26 @@ INSTANTIATE_TEST_SUITE_P(Registry, EveryCombination, ::testing::ValuesIn(all_com
                              if (c == '-') c = '_';
                            return name;
                          });
+
+// Without samples CVODE runs a whole regime in one call; its step limit must still end the run
+// with our message (steps, time, remedy), not CVODE's bare flag.
+TEST(CvodeIntegrator, AStepLimitEndsTheRunWithAMessageWithOrWithoutSamples) {
+  const PonceletModel model = model_for("two-regime", "linear");
+  CvodeIntegrator cvode(CvodeOptions{.rel_tol = 1e-10, .max_steps = 5});
+  for (const bool sampled : {false, true}) {
+    const std::vector<double> times = {0.0, 1e-3, 2e-3};
+    Trajectory samples;
+    try {
+      if (sampled)
+        cvode.integrate(model, 5.0, {}, times, &samples);
+      else
+        cvode.integrate(model, 5.0);
+      ADD_FAILURE() << "5 steps cannot reach the stop (sampled: " << sampled << ")";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 5 steps"), std::string::npos) << e.what();
+    }
+  }
+}
 
 }  // namespace
 }  // namespace gi::models
