@@ -186,8 +186,17 @@ def stop_time(i):
 
 
 def lifted(i):
-    """Reached t_max after halting: the bed lifted the halted ball faster than the threshold."""
+    """Halted but never at rest: the bed lifted the halted ball faster than the threshold, and the
+    run went on to t_max or ended "halted" (run.after_halt) some time after the halt."""
     return i["ended"] not in ("rest", "unknown") and i["t_halt"] is not None
+
+
+def run_end(i):
+    """Time and depth where the run ended: t_max and the final depth, or for one that ended
+    "halted" (its t_stop and depth are the halt's) the last sample of its trace."""
+    if i["ended"] == "halted":
+        return float(i["t"][-1]), float(i["z"][-1])
+    return i["t_stop"], i["depth"]
 
 
 def grain_material(scene_text):
@@ -326,7 +335,7 @@ def fig2_dynamics(d10, d5, out, summary, lines):
                 axes[2].plot([i["v0"] for i in halted_late], [stop_time(i) * 1e3 for i in halted_late],
                              mark,
                              mfc="white", mec=line.get_color(), ms=9,
-                             label=f"{label}: halted, lifted by t_max")
+                             label=f"{label}: halted, then lifted")
             if bound:
                 axes[2].plot([i["v0"] for i in bound], [i["t_stop"] * 1e3 for i in bound], "^",
                              mfc="white", mec=line.get_color(), ms=9,
@@ -358,12 +367,14 @@ def fig2_dynamics(d10, d5, out, summary, lines):
             "Halted, then lifted: " + "; ".join(
                 f"{i['v0']:g} m/s ({'D = 10' if i in d10 else 'D = 5'} d_g) fell below "
                 f"{i['stop_ratio']:g} v0 at {i['t_halt'] * 1e3:.1f} ms at {i['depth_halt'] * 1e3:.2f} mm, "
-                f"then rose by {(i['depth_halt'] - i['depth']) * 1e6:.0f} µm by t_max = "
-                f"{i['t_stop'] * 1e3:.1f} ms"
+                f"then rose by {(i['depth_halt'] - run_end(i)[1]) * 1e6:.0f} µm by the run's end "
+                f"at {run_end(i)[0] * 1e3:.1f} ms ({i['ended']})"
                 for i in halted_late)
             + ". The bed, compressed under the ball, relaxes and lifts it slowly (a few mm/s), "
             "so the rest test (below the threshold for the scene's hold time) is not met; the "
-            "halt is its stopping time here, and its final depth is the depth.\n")
+            "halt is its stopping time here. Its depth is the final one when the run went on to "
+            "t_max, the halt's when it ended \"halted\" (run.after_halt); the two differ by the "
+            "lift, a few tenths of a per cent.\n")
     ended = [f"{i['v0']:g} m/s ({i['ended']})" for i in d10 + d5 if i["t_halt"] is None]
     if ended:
         lines.append("Impacts that reached t_max without halting: " + ", ".join(ended) + ".\n")

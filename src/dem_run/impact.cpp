@@ -42,6 +42,10 @@ bool rest_reached(double t, double speed, double contacts, double threshold, dou
   return t - below_since >= hold;
 }
 
+bool halt_expired(double t, double t_halt, double after_halt) {
+  return after_halt > 0.0 && t_halt >= 0.0 && t - t_halt >= after_halt;
+}
+
 void set_depth_at_stop(ImpactResult& r) {
   r.depth = r.z.empty() ? 0.0 : r.z.back();
   for (std::size_t k = 0; k < r.t.size(); ++k)
@@ -213,6 +217,8 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     save_checkpoint(checkpoint.path, saved, r, e);
   };
   if (r.t.empty()) sample(0.0);
+  const double threshold = scene.run.stop_ratio * v0;
+  set_halt(r, threshold);  // a resumed run may have halted before its checkpoint
   auto last_report = std::chrono::steady_clock::now();
   auto last_checkpoint = last_report;
   long steps_at_report = e.steps();
@@ -230,18 +236,22 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     while (loop.next_snapshot < scene.output.snapshots.size() &&
            scene.output.snapshots[loop.next_snapshot] <= t + 0.5 * e.dt())
       r.snapshots.push_back(take_snapshot(e, t, cy, slab)), ++loop.next_snapshot;
-    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), scene.run.stop_ratio * v0,
-                     scene.run.hold, loop.below_since)) {
+    if (r.t_halt < 0.0 && below_threshold(std::abs(r.v.back()), r.contacts.back(), threshold))
+      r.t_halt = t;
+    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold, scene.run.hold,
+                     loop.below_since)) {
       r.ended = "rest";
       r.t_stop = loop.below_since;
       break;
     }
-    if (t >= scene.run.t_max) {
+    const bool halted = halt_expired(t, r.t_halt, scene.run.after_halt);
+    if (halted || t >= scene.run.t_max) {
+      if (halted) r.ended = "halted";
       if (checkpointed) {
         save();
         r.checkpoint_kept = true;
       }
-      r.t_stop = t;
+      r.t_stop = halted ? r.t_halt : t;
       break;
     }
     const auto now = std::chrono::steady_clock::now();
@@ -282,7 +292,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     }
   }
   set_depth_at_stop(r);  // the sample where the speed first stayed below the threshold
-  set_halt(r, scene.run.stop_ratio * v0);
+  set_halt(r, threshold);
   r.F_avg = time_average(r.t, r.F, scene.output.force_window);
   r.steps = e.steps();
   r.awake_at_end = e.awake_count();

@@ -1,6 +1,7 @@
 #pragma once
 // One impact: the projectile placed at the bed's centre at first contact, fired down at v0, run
-// until it stays at rest (|v|/v0 below run.stop_ratio for run.hold) or until run.t_max.
+// until it stays at rest (|v|/v0 below run.stop_ratio for run.hold), until run.after_halt after
+// it halted without coming to rest (when set), or until run.t_max.
 
 #include <atomic>
 #include <functional>
@@ -30,8 +31,8 @@ struct ImpactResult {
   // t_max it says when the ball stopped penetrating (on the paper bed a relaxing bed can lift a
   // halted ball faster than the threshold for good).
   double t_halt = -1.0, depth_halt = 0.0;
-  std::string ended;               // "rest", "t_max" or "interrupted"
-  bool checkpoint_kept = false;    // ended at t_max short of rest, its checkpoint kept to extend
+  std::string ended;               // "rest", "halted", "t_max" or "interrupted"
+  bool checkpoint_kept = false;    // ended short of rest, its checkpoint kept to extend
   std::string engine = "dem_run";  // or "lammps"
   double dt = 0.0;                 // the step; with dt_mode "adaptive", the mean step
   std::string dt_mode = "fixed";
@@ -58,6 +59,11 @@ bool below_threshold(double speed, double contacts, double threshold);
 // below_since.
 bool rest_reached(double t, double speed, double contacts, double threshold, double hold,
                   double& below_since);
+// The end of a ball that halted but does not come to rest (on the paper bed at 4-6 m/s the
+// relaxing bed lifts it, by ~0.2 mm at 5-13 mm/s, faster than the threshold for good): true once
+// `after_halt` seconds have passed since the halt at t_halt (−1: not halted yet); never when
+// after_halt is 0. The run then ends "halted", its t_stop being t_halt.
+bool halt_expired(double t, double t_halt, double after_halt);
 // The depth at t_stop (the first sample at or after it); fills r.depth.
 void set_depth_at_stop(ImpactResult& r);
 // The halt (t_halt, depth_halt) from the trace: the first sample below_threshold.

@@ -378,7 +378,8 @@ ImpactResult read_impact(const Deck& deck, const Scene& scene, double v0) {
   r.engine = "lammps";
   r.v0 = v0, r.mass = deck.mass, r.diameter = scene.projectile.diameter, r.dt = deck.dt;
   const double t0 = rows.front()[0];
-  double below_since = -1.0;
+  double below_since = -1.0, t_halt = -1.0;
+  const double threshold = scene.run.stop_ratio * v0;
   r.ended = "t_max";
   for (const auto& row : rows) {
     const double t = row[0] - t0;
@@ -389,16 +390,23 @@ ImpactResult read_impact(const Deck& deck, const Scene& scene, double v0) {
     r.F.push_back(row[3]);
     r.contacts.push_back(row[4]);
     if (t >= scene.run.t_max) break;  // the last chunk may run past t_max: as run_impact, stop
-    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), scene.run.stop_ratio * v0,
-                     scene.run.hold, below_since)) {
+    if (t_halt < 0.0 && below_threshold(std::abs(r.v.back()), r.contacts.back(), threshold))
+      t_halt = t;
+    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold, scene.run.hold,
+                     below_since)) {
       r.ended = "rest";
       r.t_stop = below_since;
       break;
     }
+    if (halt_expired(t, t_halt, scene.run.after_halt)) {  // as run_impact: the trace ends there
+      r.ended = "halted";
+      r.t_stop = t_halt;
+      break;
+    }
   }
-  if (r.ended != "rest") r.t_stop = r.t.back();
+  if (r.ended == "t_max") r.t_stop = r.t.back();
   set_depth_at_stop(r);
-  set_halt(r, scene.run.stop_ratio * v0);
+  set_halt(r, threshold);
   r.F_avg = time_average(r.t, r.F, scene.output.force_window);
   r.steps = std::lround(r.t.back() / deck.dt);
   return r;

@@ -384,7 +384,7 @@ int run(const Arguments& a) {
                        r.particles, r.wall_seconds, stem + ".h5",
                        r.checkpoint_kept
                            ? fmt::format(" (not at rest; {}.checkpoint kept: --resume with a "
-                                         "larger run.t_max extends it)",
+                                         "larger run.t_max or run.after_halt extends it)",
                                          stem)
                            : std::string());
   };

@@ -297,6 +297,14 @@ Scene parse_scene(const std::string& text, const std::string& source,
       fail(source, "run.stop_ratio", sc.run.stop_ratio, "expected a fraction of v0 in (0, 1)");
     sc.run.hold = r.number("hold", sc.run.hold);
     if (!(sc.run.hold >= 0.0)) fail(source, "run.hold", sc.run.hold, "expected a time >= 0 (s)");
+    sc.run.after_halt = r.number("after_halt", sc.run.after_halt);
+    if (!(sc.run.after_halt == 0.0 || sc.run.after_halt >= sc.run.hold)) {
+      std::ostringstream hold;
+      hold << sc.run.hold;
+      fail(source, "run.after_halt", sc.run.after_halt,
+           "expected 0 (off) or a time of at least run.hold (" + hold.str() +
+               " s), so that a halted ball can still come to rest");
+    }
     sc.run.threads = static_cast<int>(r.integer("threads", 0, 0));
     sc.run.min_particles_per_thread =
         static_cast<int>(r.integer("min_particles_per_thread", 2000, 1));
@@ -313,7 +321,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
            "overlaps)");
     sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
     r.finish(
-        "dt, steps_per_contact, t_max, stop_ratio, hold, threads, min_particles_per_thread, "
+        "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, min_particles_per_thread, "
         "coulomb_truncation, max_overlap, restore_springs");
   }
   {

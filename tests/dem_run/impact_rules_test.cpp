@@ -1,6 +1,9 @@
 // The stop rules of an impact as pure functions of its trace: the rest test (below the
-// threshold while touching, for the hold time) and the halt (the first such sample).
+// threshold while touching, for the hold time), the halt (the first such sample) and the end of
+// a halted ball that never comes to rest (after_halt).
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "src/dem_run/impact.hpp"
 
@@ -50,6 +53,33 @@ TEST(ImpactRules, RestNeedsTheSpeedBelowTheThresholdForTheHoldTime) {
   ImpactResult r = trace(v, std::vector<double>(v.size(), 1.0));
   set_halt(r, 0.005);
   EXPECT_DOUBLE_EQ(r.t_halt, 2e-3);
+}
+
+TEST(ImpactRules, AHaltedBallThatIsLiftedEndsAfterHaltAfterItsHalt) {
+  // The trace of the first test: halted at 4 ms, then lifted. With after_halt = 1.5 ms the run
+  // ends at the first sample 1.5 ms or more after the halt (6 ms), not before.
+  const ImpactResult r =
+      trace({3.0, 1.0, 0.001, 0.5, 0.002, -0.01, -0.02, -0.02}, {1, 1, 0, 2, 2, 2, 2, 2});
+  double t_halt = -1.0, below_since = -1.0;
+  std::size_t end = r.t.size();
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    const double speed = std::abs(r.v[k]);
+    if (t_halt < 0.0 && below_threshold(speed, r.contacts[k], 0.005)) t_halt = r.t[k];
+    ASSERT_FALSE(rest_reached(r.t[k], speed, r.contacts[k], 0.005, 1e-3, below_since));
+    if (halt_expired(r.t[k], t_halt, 1.5e-3)) {
+      end = k;
+      break;
+    }
+  }
+  EXPECT_EQ(end, 6u);
+  EXPECT_DOUBLE_EQ(t_halt, 4e-3);
+}
+
+TEST(ImpactRules, AfterHaltZeroNeverEndsARunAndNoHaltNeverExpires) {
+  EXPECT_FALSE(halt_expired(1.0, 0.1, 0.0));   // off
+  EXPECT_FALSE(halt_expired(1.0, -1.0, 0.5));  // not halted
+  EXPECT_FALSE(halt_expired(0.5, 0.1, 0.5));   // 0.4 s after the halt, 0.5 s allowed
+  EXPECT_TRUE(halt_expired(0.6, 0.1, 0.5));
 }
 
 }  // namespace

@@ -327,6 +327,33 @@ TEST(ThreadsDemRunLibrary, AWholeImpactIsBitwiseIdenticalOnOneAndTwoThreads) {
   EXPECT_NEAR(a1.z.back() / one.z.back(), 1.0, 0.05);
 }
 
+// run.after_halt ends a ball that halted but is not at rest: it only cuts the trace (the same
+// bits up to there as a run without it), t_stop and the depth are the halt's. On this 300-grain
+// bed the 2 m/s ball halts (|v| < 1e-2 v0 while touching) near 18 ms and speeds up again.
+TEST(ThreadsDemRunLibrary, AfterHaltCutsTheTraceOfAHaltedBallAtItsHalt) {
+  dem_run::Scene scene =
+      dem_run::load_scene("small", {"bed.grains=300", "run.t_max=0.03", "run.after_halt=2e-3"});
+  const dem_run::Bed bed = dem_run::prepare_bed(scene, 2, {});
+  const dem_run::ImpactResult cut = dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 2, {});
+  scene.run.after_halt = 0.0;
+  const dem_run::ImpactResult full =
+      dem_run::run_impact(scene, bed.grains, bed.springs, 2.0, 2, {});
+  ASSERT_EQ(cut.ended, "halted") << "t_halt " << cut.t_halt << ", t_stop " << cut.t_stop;
+  EXPECT_NE(full.ended, "halted");
+  EXPECT_GT(cut.t_halt, 0.0);
+  EXPECT_EQ(cut.t_stop, cut.t_halt);
+  EXPECT_EQ(cut.depth, cut.depth_halt);
+  EXPECT_EQ(full.t_halt, cut.t_halt);  // the same halt with or without the rule
+  const double after = cut.t.back() - cut.t_halt;
+  EXPECT_GE(after, 2e-3);
+  EXPECT_LT(after, 2e-3 + 1.5 * scene.output.trace_interval);
+  ASSERT_LT(cut.t.size(), full.t.size());
+  for (std::size_t k = 0; k < cut.t.size(); ++k) {
+    ASSERT_EQ(cut.z[k], full.z[k]) << k;
+    ASSERT_EQ(cut.v[k], full.v[k]) << k;
+  }
+}
+
 }  // namespace
 }  // namespace gi::testing
 
