@@ -282,7 +282,11 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
         ImpactProgress p;
         p.time = t, p.t_max = scene.run.t_max, p.depth = r.z.back(), p.speed = r.v.back();
         p.steps_per_second = static_cast<double>(e.steps() - steps_at_report) / since;
-        p.eta_seconds = (scene.run.t_max - t) / e.dt() / std::max(1.0, p.steps_per_second);
+        // To t_max, or to the halt's end once halted: an upper bound (rest may come sooner).
+        const double end = r.t_halt >= 0.0 && scene.run.after_halt > 0.0
+                               ? std::min(scene.run.t_max, r.t_halt + scene.run.after_halt)
+                               : scene.run.t_max;
+        p.eta_seconds = std::max(0.0, end - t) / e.dt() / std::max(1.0, p.steps_per_second);
         if (adaptive) p.dt = e.dt();
         if (scene.sleep.enabled) p.awake = e.awake_count(), p.particles = e.size();
         progress(p);

@@ -45,7 +45,7 @@ struct ImpactResult {
 
 struct ImpactProgress {
   double time = 0.0, t_max = 0.0, depth = 0.0, speed = 0.0, steps_per_second = 0.0,
-         eta_seconds = 0.0;
+         eta_seconds = 0.0;  // to t_max, or to t_halt + after_halt once halted: an upper bound
   std::size_t awake = 0, particles = 0;  // awake counts only with sleeping on (else 0)
   double dt = 0.0;                       // the step now, with the adaptive step (else 0)
 };

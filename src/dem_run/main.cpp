@@ -335,7 +335,7 @@ int run(const Arguments& a) {
   std::atomic<int> done{0};
   auto text = [](double v0, const ImpactProgress& p) {
     return fmt::format(
-        "[v0 = {:g} m/s] t = {:.3f}/{:.1f} ms  {:.3g} steps/s  ETA {:.0f} s  z = {:.2f} mm  v = "
+        "[v0 = {:g} m/s] t = {:.3f}/{:.1f} ms  {:.3g} steps/s  ETA <= {:.0f} s  z = {:.2f} mm  v = "
         "{:.3f} m/s{}{}",
         v0, 1e3 * p.time, 1e3 * p.t_max, p.steps_per_second, p.eta_seconds, 1e3 * p.depth, p.speed,
         p.dt > 0.0 ? fmt::format("  dt {:.3g} s", p.dt) : std::string(),

@@ -321,7 +321,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
            "overlaps)");
     sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
     r.finish(
-        "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, min_particles_per_thread, "
+        "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, "
+        "min_particles_per_thread, "
         "coulomb_truncation, max_overlap, restore_springs");
   }
   {

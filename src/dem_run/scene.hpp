@@ -38,12 +38,12 @@ struct RunSpec {
   double dt = 0.0;           // s; 0 = automatic (the first step when adaptive)
   bool adaptive_dt = false;  // dt = "adaptive": every step from the state (dem/time_step.hpp)
   double steps_per_contact = 50.0;
-  double t_max = 0.05;                  // s after first contact
-  double stop_ratio = 1e-3;             // stop when |v| / v0 stays below this ...
-  double hold = 2e-4;                   // ... for this long (s)
-  double after_halt = 0.0;  // s: a ball halted this long (impact.hpp, halt_expired) but not at
-                            // rest ends "halted"; 0 = never (runs to rest or t_max)
-  int threads = 0;                      // 0 = all cores
+  double t_max = 0.05;       // s after first contact
+  double stop_ratio = 1e-3;  // stop when |v| / v0 stays below this ...
+  double hold = 2e-4;        // ... for this long (s)
+  double after_halt = 0.0;   // s: a ball halted this long (impact.hpp, halt_expired) but not at
+                             // rest ends "halted"; 0 = never (runs to rest or t_max)
+  int threads = 0;           // 0 = all cores
   int min_particles_per_thread = 2000;  // fewer per thread: fewer threads (same results)
   bool damping_in_spring = false;       // coulomb_truncation = "spring+damping" (LAMMPS's)
   bool restore_springs = true;          // start impacts from the bed's contact springs

@@ -96,7 +96,7 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"sleep.enabled=3"}, "sleep.enabled"},          // wrong type
       {{"run.max_overlap=0.7"}, "run.max_overlap"},    // beyond small strain
       {{"run.hold=2e-3", "run.after_halt=1e-3"}, "run.after_halt = 0.001"},  // shorter than hold
-      {{"run.after_halt=-1.0"}, "run.after_halt"},                          // negative
+      {{"run.after_halt=-1.0"}, "run.after_halt"},                           // negative
   };
   for (const Case& c : cases) {
     const std::string what = rejection(kBase, c.overrides);
