@@ -645,7 +645,7 @@ def holdout_table(out_dir, group, label, summary, lines):
     lines += ["", f"The best out-of-sample form, {best}, speed by speed:\n",
               "| v0 left out (m/s) | predicted depth (mm) | DEM (mm) | difference | predicted t_stop "
               "(ms) | DEM (ms) | difference |", "| --- | --- | --- | --- | --- | --- | --- |"]
-    for r in forms[best]:
+    for r in sorted(forms[best], key=lambda r: r["v0"]):
         i = dem[r["v0"]]
         if r["end"] != "stopped":
             lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "

@@ -90,8 +90,9 @@ TEST(ReferenceData, EveryTraceReadsAsAFitInputAndEndsAtItsDepth) {
     EXPECT_DOUBLE_EQ(trace.mass, b.meta.at("mass")) << path;
     EXPECT_DOUBLE_EQ(trace.v0, b.meta.at("v0")) << path;
     EXPECT_TRUE(trace.has_speed() && trace.has_force()) << path;
-    // The recorded depth is z where the rest began; the trace ends at rest (or at t_max) there
-    // or a little deeper (the last block's mean, after creep).
+    // The recorded depth is z where the rest began (or the halt, for a run ended "halted"); the
+    // trace ends at rest (or at t_max, or after_halt after the halt) there, a little deeper (the
+    // last block's mean, after creep) or a little shallower (a halted ball the bed lifts).
     EXPECT_NEAR(trace.z.back(), b.meta.at("depth"), 0.05 * b.meta.at("depth")) << path;
   }
 }
