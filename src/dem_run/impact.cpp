@@ -46,6 +46,14 @@ bool halt_expired(double t, double t_halt, double after_halt) {
   return after_halt > 0.0 && t_halt >= 0.0 && t - t_halt >= after_halt;
 }
 
+std::string end_reached(double t, double speed, double contacts, double threshold,
+                        const RunSpec& run, double& below_since, double& t_halt) {
+  if (t_halt < 0.0 && below_threshold(speed, contacts, threshold)) t_halt = t;
+  if (rest_reached(t, speed, contacts, threshold, run.hold, below_since)) return "rest";
+  if (halt_expired(t, t_halt, run.after_halt)) return "halted";
+  return {};
+}
+
 void set_depth_at_stop(ImpactResult& r) {
   r.depth = r.z.empty() ? 0.0 : r.z.back();
   for (std::size_t k = 0; k < r.t.size(); ++k)
@@ -236,17 +244,16 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     while (loop.next_snapshot < scene.output.snapshots.size() &&
            scene.output.snapshots[loop.next_snapshot] <= t + 0.5 * e.dt())
       r.snapshots.push_back(take_snapshot(e, t, cy, slab)), ++loop.next_snapshot;
-    if (r.t_halt < 0.0 && below_threshold(std::abs(r.v.back()), r.contacts.back(), threshold))
-      r.t_halt = t;
-    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold, scene.run.hold,
-                     loop.below_since)) {
-      r.ended = "rest";
+    const std::string end = end_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold,
+                                        scene.run, loop.below_since, r.t_halt);
+    if (end == "rest") {
+      r.ended = end;
       r.t_stop = loop.below_since;
       break;
     }
-    const bool halted = halt_expired(t, r.t_halt, scene.run.after_halt);
+    const bool halted = end == "halted";
     if (halted || t >= scene.run.t_max) {
-      if (halted) r.ended = "halted";
+      if (halted) r.ended = end;
       if (checkpointed) {
         save();
         r.checkpoint_kept = true;

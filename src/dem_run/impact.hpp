@@ -64,6 +64,11 @@ bool rest_reached(double t, double speed, double contacts, double threshold, dou
 // `after_halt` seconds have passed since the halt at t_halt (−1: not halted yet); never when
 // after_halt is 0. The run then ends "halted", its t_stop being t_halt.
 bool halt_expired(double t, double t_halt, double after_halt);
+// Every end rule for one sample, in the order both engines apply them: marks the halt (t_halt,
+// −1 until then), then "rest" (t_stop = below_since) or "halted" (t_stop = t_halt), else "" to
+// go on. run_impact and the LAMMPS trace reader call it; t_max is theirs to test.
+std::string end_reached(double t, double speed, double contacts, double threshold,
+                        const RunSpec& run, double& below_since, double& t_halt);
 // The depth at t_stop (the first sample at or after it); fills r.depth.
 void set_depth_at_stop(ImpactResult& r);
 // The halt (t_halt, depth_halt) from the trace: the first sample below_threshold.

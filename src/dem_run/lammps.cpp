@@ -390,17 +390,11 @@ ImpactResult read_impact(const Deck& deck, const Scene& scene, double v0) {
     r.F.push_back(row[3]);
     r.contacts.push_back(row[4]);
     if (t >= scene.run.t_max) break;  // the last chunk may run past t_max: as run_impact, stop
-    if (t_halt < 0.0 && below_threshold(std::abs(r.v.back()), r.contacts.back(), threshold))
-      t_halt = t;
-    if (rest_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold, scene.run.hold,
-                     below_since)) {
-      r.ended = "rest";
-      r.t_stop = below_since;
-      break;
-    }
-    if (halt_expired(t, t_halt, scene.run.after_halt)) {  // as run_impact: the trace ends there
-      r.ended = "halted";
-      r.t_stop = t_halt;
+    const std::string end = end_reached(t, std::abs(r.v.back()), r.contacts.back(), threshold,
+                                        scene.run, below_since, t_halt);
+    if (!end.empty()) {  // as run_impact: the trace ends there
+      r.ended = end;
+      r.t_stop = end == "rest" ? below_since : t_halt;
       break;
     }
   }

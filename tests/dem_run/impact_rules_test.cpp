@@ -60,19 +60,27 @@ TEST(ImpactRules, AHaltedBallThatIsLiftedEndsAfterHaltAfterItsHalt) {
   // ends at the first sample 1.5 ms or more after the halt (6 ms), not before.
   const ImpactResult r =
       trace({3.0, 1.0, 0.001, 0.5, 0.002, -0.01, -0.02, -0.02}, {1, 1, 0, 2, 2, 2, 2, 2});
+  RunSpec run;
+  run.hold = 1e-3, run.after_halt = 1.5e-3;
   double t_halt = -1.0, below_since = -1.0;
   std::size_t end = r.t.size();
   for (std::size_t k = 0; k < r.t.size(); ++k) {
-    const double speed = std::abs(r.v[k]);
-    if (t_halt < 0.0 && below_threshold(speed, r.contacts[k], 0.005)) t_halt = r.t[k];
-    ASSERT_FALSE(rest_reached(r.t[k], speed, r.contacts[k], 0.005, 1e-3, below_since));
-    if (halt_expired(r.t[k], t_halt, 1.5e-3)) {
+    const std::string verdict =
+        end_reached(r.t[k], std::abs(r.v[k]), r.contacts[k], 0.005, run, below_since, t_halt);
+    ASSERT_NE(verdict, "rest") << k;
+    if (verdict == "halted") {
       end = k;
       break;
     }
   }
   EXPECT_EQ(end, 6u);
   EXPECT_DOUBLE_EQ(t_halt, 4e-3);
+  // The same trace with after_halt off runs on to its end.
+  run.after_halt = 0.0, t_halt = -1.0, below_since = -1.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    EXPECT_EQ(end_reached(r.t[k], std::abs(r.v[k]), r.contacts[k], 0.005, run, below_since, t_halt),
+              "")
+        << k;
 }
 
 TEST(ImpactRules, AfterHaltZeroNeverEndsARunAndNoHaltNeverExpires) {
