@@ -33,7 +33,8 @@ class RegionProfile {
   double u(double z) const {
     const double delta = z - r_.begin;
     if (!(delta > 0.0)) return r_.u_begin;
-    return std::exp(-r_.a * delta) * r_.u_begin + two_g_ * decayed_length(r_.a, delta) -
+    const Decay k = decay(r_.a, delta);
+    return k.factor * r_.u_begin + two_g_ * k.length -
            two_over_m_ * f_.decayed_integral(r_.a, r_.begin, z);
   }
   // Backward from a root d (u(d) = 0): accurate near the root, where the forward form
@@ -41,8 +42,8 @@ class RegionProfile {
   double u_from_root(double z, double d) const {
     const double delta = d - z;
     if (!(delta > 0.0)) return 0.0;
-    return std::exp(r_.a * delta) *
-           (two_over_m_ * f_.decayed_integral(r_.a, z, d) - two_g_ * decayed_length(r_.a, delta));
+    const Decay k = decay(r_.a, delta);
+    return (two_over_m_ * f_.decayed_integral(r_.a, z, d) - two_g_ * k.length) / k.factor;
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
@@ -135,9 +136,10 @@ double region_time(const RegionProfile& p, double z0, double z1, double root, do
   auto check = [&](const QuadratureResult& q, double a, double b) {
     evaluations += q.evaluations;
     if (!q.converged || !std::isfinite(q.value))
-      throw std::runtime_error("depth-space solver: the stopping-time integral did not converge "
-                               "on z in [" + std::to_string(a) + ", " + std::to_string(b) +
-                               "] m (" + p.describe() + ")");
+      throw std::runtime_error(
+          "depth-space solver: the stopping-time integral did not converge "
+          "on z in [" +
+          std::to_string(a) + ", " + std::to_string(b) + "] m (" + p.describe() + ")");
     return q.value;
   };
   double total = 0.0, a = z0;

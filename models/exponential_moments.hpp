@@ -55,10 +55,24 @@ inline ExponentialMoments exponential_moments(double x) {
   return {eps0, eps1, eps2};
 }
 
-// ∫_0^Δ e^{-a r} dr, exact also for a = 0.
-inline double decayed_length(double a, double delta) {
+// e^{-aΔ} and ∫_0^Δ e^{-a r} dr = Δ eps_0(aΔ) together, a >= 0, Δ >= 0. Below aΔ = 1 both come
+// from one polynomial, eps_0 (e^{-x} = 1 - x eps_0(x) loses nothing there, e^{-x} >= 1/e),
+// instead of an exp and an expm1: the depth-space solver needs the pair at every u(z).
+struct Decay {
+  double factor;  // e^{-aΔ}
+  double length;  // ∫_0^Δ e^{-a r} dr, m
+};
+inline Decay decay(double a, double delta) {
+  using detail::horner;
+  using detail::moment_coefficients;
   const double x = a * delta;
-  return x > 0.0 ? -std::expm1(-x) / a : delta;
+  if (x < 1.0) {
+    const double eps0 =
+        x < 0.125 ? horner<11>(moment_coefficients[0], x) : horner<20>(moment_coefficients[0], x);
+    return {1.0 - x * eps0, delta * eps0};
+  }
+  const double e = std::exp(-x);
+  return {e, (1.0 - e) / a};  // no cancellation: e <= 1/e here
 }
 
 }  // namespace gi::models

@@ -15,6 +15,7 @@ function(gi_discover_thread_split target label timeout)
 endfunction()
 add_executable(models_test
   models/quadrature_test.cpp
+  models/exponential_moments_test.cpp
   models/forms_test.cpp
   models/closed_forms_test.cpp
   models/solver_agreement_test.cpp
