@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
+#include <vector>
 
 namespace gi::models {
 namespace {
@@ -27,20 +29,36 @@ long double moment_reference(int n, long double x) {
 constexpr double xs[] = {0.0,   1e-12, 1e-6,  0.01, 0.1249, 0.125, 0.3,  0.5,  0.77,
                          0.999, 1.0,   1.001, 1.7,  3.0,    7.5,   20.0, 200.0};
 
+// Every series range (about 0 below 0.125, about 0.3125 and 0.75 up to 1) and the recurrence
+// above: the listed points, their edges, and a sweep of [0, 3] in steps of 0.01.
+std::vector<double> sample_points() {
+  std::vector<double> out(std::begin(xs), std::end(xs));
+  for (double edge : {0.125, 0.5, 1.0}) {
+    out.push_back(std::nextafter(edge, 0.0));
+    out.push_back(edge);
+  }
+  for (int k = 0; k <= 300; ++k) out.push_back(0.01 * k);
+  return out;
+}
+
+// The series below x = 1 to 2 ulp; the upward recurrence above to 10 (eps2 = (2 eps1 - e^{-x})/x
+// cancels about threefold just above x = 1, on top of eps1's own rounding).
 TEST(ExponentialMoments, AgreeWithLongDoubleSeriesToAFewUlp) {
-  for (double x : xs) {
+  for (double x : sample_points()) {
     const auto m = exponential_moments(x);
     const double got[3] = {m.eps0, m.eps1, m.eps2};
+    const double tolerance = x < 1.0 ? 4e-16 : 2e-15;
     for (int n = 0; n < 3; ++n) {
       const double ref = static_cast<double>(moment_reference(n, x));
-      EXPECT_NEAR(got[n], ref, 4e-16 * ref) << "eps" << n << "(" << x << ")";
+      EXPECT_NEAR(got[n], ref, tolerance * ref) << "eps" << n << "(" << x << ")";
     }
   }
 }
 
 // decay(a, Δ) gives e^{-aΔ} and ∫_0^Δ e^{-ar} dr = Δ eps0(aΔ) together; below aΔ = 1 both come
 // from the eps0 polynomial (e^{-x} = 1 - x eps0), above from exp. Both to a few ulp, at the
-// switch too, and exact for a = 0.
+// switch too, and exact for a = 0. The bounds: eps0 to 2 ulp; 1 - x eps0 then errs by at most
+// (1/2 + 2.5 (1 - e^{-x})) ulp(1), below 1e-15 of e^{-x} >= 1/e; Δ eps0 adds one rounding.
 TEST(ExponentialMoments, DecayFactorAndLengthMatchExpAndExpm1) {
   for (double a : {0.0, 1e-3, 0.7, 63.0, 1e4}) {
     for (double x : xs) {
@@ -50,8 +68,8 @@ TEST(ExponentialMoments, DecayFactorAndLengthMatchExpAndExpm1) {
           a * delta;  // the argument as the code forms it (exp amplifies its rounding by x)
       const double factor = static_cast<double>(std::exp(-ax));
       const double length = a > 0.0 ? static_cast<double>(-std::expm1(-ax) / a) : delta;
-      EXPECT_NEAR(d.factor, factor, 4e-16 * factor) << "a = " << a << ", delta = " << delta;
-      EXPECT_NEAR(d.length, length, 4e-16 * length) << "a = " << a << ", delta = " << delta;
+      EXPECT_NEAR(d.factor, factor, 1e-15 * factor) << "a = " << a << ", delta = " << delta;
+      EXPECT_NEAR(d.length, length, 8e-16 * length) << "a = " << a << ", delta = " << delta;
     }
   }
   const Decay zero = decay(0.0, 0.25);
