@@ -137,8 +137,7 @@ double region_time(const RegionProfile& p, double z0, double z1, double root, do
     evaluations += q.evaluations;
     if (!q.converged || !std::isfinite(q.value))
       throw std::runtime_error(
-          "depth-space solver: the stopping-time integral did not converge "
-          "on z in [" +
+          "depth-space solver: the stopping-time integral did not converge on z in [" +
           std::to_string(a) + ", " + std::to_string(b) + "] m (" + p.describe() + ")");
     return q.value;
   };

@@ -2,8 +2,8 @@
 // Moments of the exponential kernel, eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0, 1, 2 and
 // x >= 0, evaluated without cancellation: Taylor polynomials (Horner, coefficients computed at
 // compile time, about 0 below x = 0.125 and about 0.3125 and 0.75 up to x = 1), the upward
-// recurrence above, where it is stable. They are the
-// building blocks of the depth-space solver's closed forms, so they must be cheap.
+// recurrence above, where it is stable. They are the building blocks of the depth-space
+// solver's closed forms, so they must be cheap.
 
 #include <array>
 #include <cmath>
