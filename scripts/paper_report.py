@@ -199,6 +199,28 @@ def run_end(i):
     return i["t_stop"], i["depth"]
 
 
+FLOOR_GRAINS = 2.0  # a ball that ends closer than this many grain diameters to the floor is floor-limited
+
+
+def grain_diameter(scene_text, default=4e-3):
+    """Mean diameter of the bed's grains (uniform in [min, max]) from the scene TOML."""
+    try:
+        bed = tomllib.loads(scene_text)["bed"]
+        return 0.5 * (float(bed["diameter_min"]) + float(bed["diameter_max"]))
+    except (KeyError, tomllib.TOMLDecodeError, TypeError, ValueError):
+        return default
+
+
+def mark_floor(impacts, bed_height, d_g):
+    """How far each ball ended above the container floor: its lowest point starts at the bed's
+    surface (z = 0 at first contact), so the clearance is the bed height less the depth. Under
+    FLOOR_GRAINS grain diameters the grains left under the ball rest on the floor, which then
+    stops it as much as the drag does: such an impact is floor-limited (`at_floor`)."""
+    for i in impacts:
+        i["clearance"] = bed_height - i["depth"] if bed_height else None
+        i["at_floor"] = i["clearance"] is not None and i["clearance"] < FLOOR_GRAINS * d_g
+
+
 def grain_material(scene_text):
     """Density and friction of the bed's grains from the scene TOML stored in the files."""
     try:
@@ -346,21 +368,33 @@ def fig2_dynamics(d10, d5, out, summary, lines):
     lines.append(f"![dynamics]({figure})\n")
     # Only impacts that halted have a stopping time; those that never did are left out of the
     # spread and named (their t_max is a lower bound).
-    fast = [stop_time(i) for i in d10 if i["v0"] >= 2 and i["t_halt"] is not None]
+    # Floor-limited impacts (mark_floor) are stopped by the container's floor as much as by the
+    # drag: the paper's statement is about the bed's drag, so they are named apart.
+    at_floor = [i for i in d10 if i["v0"] >= 2 and i["at_floor"] and i["t_halt"] is not None]
+    fast = [stop_time(i) for i in d10
+            if i["v0"] >= 2 and i["t_halt"] is not None and not i["at_floor"]]
     bounds = [i for i in d10 if i["v0"] >= 2 and i["t_halt"] is None]
     halted_late = [i for i in d10 + d5 if lifted(i)]
     left_out = ("; left out, never below the threshold by t_max: " + ", ".join(
         f"{i['v0']:g} m/s (t_stop ≥ {i['t_stop'] * 1e3:.1f} ms)" for i in bounds)) if bounds else ""
+    floor_text = ("; " + ", ".join(
+        f"{i['v0']:g} m/s ended {i['clearance'] * 1e3:.1f} mm above the floor and stopped at "
+        f"{stop_time(i) * 1e3:.1f} ms" for i in at_floor) + " (floor-limited, left out)") if at_floor else ""
     if len(fast) >= 2:
         spread = float(np.std(fast) / np.mean(fast))
         summary["t_stop_spread_v0_ge_2"] = spread
+        if at_floor:
+            every = fast + [stop_time(i) for i in at_floor]
+            summary["t_stop_spread_v0_ge_2_with_floor"] = float(np.std(every) / np.mean(every))
         verdict("t_stop nearly independent of v0 for v0 ≥ 2 m/s (D = 10 d_g)",
                 f"relative spread {spread:.1%} over {len(fast)} speeds"
+                + (f" clear of the floor ({len(at_floor)} floor-limited, spread with them "
+                   f"{summary['t_stop_spread_v0_ge_2_with_floor']:.1%})" if at_floor else "")
                 + (f" ({len(bounds)} more never halted by t_max)" if bounds else ""), spread <= 0.1)
         lines.append(
             f"Paper: t_stop is nearly independent of v0 for v0 ≥ 2 m/s. Here, D = 10 d_g: t_stop "
             f"from {min(fast) * 1e3:.1f} to {max(fast) * 1e3:.1f} ms for v0 ≥ 2 m/s (relative spread "
-            f"{spread:.1%}{left_out}); at 1 m/s "
+            f"{spread:.1%}{left_out}{floor_text}); at 1 m/s "
             + (f"{stop_time(d10[0]) * 1e3:.1f} ms." if d10[0]["v0"] < 2 else "not run.") + "\n")
     if halted_late:
         lines.append(
@@ -410,6 +444,10 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         H = np.array([i["v0"] ** 2 / (2 * i["g"]) + i["depth"] for i in group])
         d = np.array([i["depth"] for i in group])
         line = ax.loglog(H, d * 1e3, mark, mfc="none", label=label)[0]
+        floor = np.array([i["at_floor"] for i in group])
+        if floor.any():
+            ax.loglog(H[floor], d[floor] * 1e3, "x", color=line.get_color(), ms=9,
+                      label=f"{label}: at the floor (< {FLOOR_GRAINS:g} d_g above it)")
         Hs = np.geomspace(H.min() * 0.8, H.max() * 1.2, 50)
         ax.loglog(Hs, uehara(mu, rho_p, rho_g, D, Hs) * 1e3, "--", color=line.get_color(),
                   label=f"Uehara, {label}")
@@ -417,7 +455,8 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         low = H <= np.median(H)
         slope_low = float(np.polyfit(np.log(H[low]), np.log(d[low]), 1)[0]) if low.sum() > 1 else math.nan
         for i, h_ in zip(group, H):
-            rows.append((label, i["v0"], h_, i["depth"], float(uehara(mu, rho_p, rho_g, D, h_))))
+            rows.append((label, i["v0"], h_, i["depth"], float(uehara(mu, rho_p, rho_g, D, h_)),
+                         i["clearance"], i["at_floor"]))
         if math.isfinite(slope_low):
             verdict(f"1/3 law at small H ({label})", f"slope {slope_low:.3f} over the lower half of H",
                     abs(slope_low - 1 / 3) <= 0.05)
@@ -427,11 +466,30 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
     ax.legend(fontsize=8)
     figure = save(fig, out, "fig3-scaling.png")
     lines.append(f"![scaling]({figure})\n")
-    lines += ["| size | v0 (m/s) | H (m) | d (mm) | Uehara (mm) | d / Uehara |",
-              "| --- | --- | --- | --- | --- | --- |"]
-    for label, v0, h_, d, u in rows:
-        lines.append(f"| {label} | {v0:g} | {h_:.4f} | {d * 1e3:.2f} | {u * 1e3:.2f} | {d / u:.2f} |")
+    lines += ["| size | v0 (m/s) | H (m) | d (mm) | Uehara (mm) | d / Uehara | above the floor (mm) |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    for label, v0, h_, d, u, clear, floor in rows:
+        above = "–" if clear is None else f"{clear * 1e3:.1f}" + (" (at the floor)" if floor else "")
+        lines.append(f"| {label} | {v0:g} | {h_:.4f} | {d * 1e3:.2f} | {u * 1e3:.2f} | {d / u:.2f} "
+                     f"| {above} |")
     lines.append("")
+    floored = [r for r in rows if r[6]]
+    clear_rows = [r for r in rows if not r[6]]
+    if floored and clear_rows:
+        lines.append(
+            "At the floor: " + ", ".join(f"{r[0]} at {r[1]:g} m/s ({r[5] * 1e3:.1f} mm above it)"
+                                        for r in floored)
+            + f". The ball ended less than {FLOOR_GRAINS:g} grain diameters above the container's "
+            "floor (bed height less depth; the ball's lowest point starts at the surface): the "
+            "few grains left under it rest on the floor, which stops it as much as the bed's "
+            "drag does. These depths are bounded by the bed's depth, so their departure from "
+            "the 1/3 law is the floor's, not the drag's. Our balls go "
+            f"{np.median([r[3] / r[4] for r in rows if not r[6]]):.2f} times Uehara's depth "
+            "(median of the others), so they reach the floor where a ball at Uehara's depth "
+            "would still be " + ", ".join(f"{(r[5] + r[3] - r[4]) * 1e3:.0f}" for r in floored)
+            + " mm above it.\n")
+        summary.setdefault("floor_limited", [{"size": r[0], "v0": r[1], "clearance": r[5]}
+                                             for r in floored])
     for label, s in summary.get("scaling", {}).items():
         lines.append(f"{label}: log–log slope of d(H) {num(s['slope'], '.3f')} over all H, "
                      f"{num(s['slope_small_H'], '.3f')} over the lower half (Uehara: 1/3; "
@@ -719,7 +777,10 @@ def main():
     scene = fig1_bed(os.path.join(out, "bed", "bed.h5"), out, summary, lines, a.reference)
     d10 = load_impacts(os.path.join(out, "D10"), a.reference, "D10")
     d5 = load_impacts(os.path.join(out, "D5"), a.reference, "D5")
-    rho_g, mu = grain_material(scene or (d10 or d5 or [{"scene": ""}])[0]["scene"])
+    scene_text = scene or (d10 or d5 or [{"scene": ""}])[0]["scene"]
+    rho_g, mu = grain_material(scene_text)
+    d_g = grain_diameter(scene_text)
+    mark_floor(d10 + d5, summary.get("bed", {}).get("height"), d_g)
     fig2_dynamics(d10, d5, out, summary, lines)
     fig3_scaling(d10, d5, rho_g, mu, out, summary, lines)
     fit10 = two_regime_linear(os.path.join(out, "fit", "D10-model.json"))
@@ -752,6 +813,7 @@ def main():
         lines.append("")
     summary["impacts"] = [{"D": i["diameter"], "v0": i["v0"], "depth": i["depth"],
                            "t_stop": i["t_stop"], "ended": i["ended"], "t_halt": i["t_halt"],
+                           "floor_clearance": i["clearance"], "at_floor": i["at_floor"],
                            "wall_seconds": i["wall"]}
                           for i in d10 + d5]
     with open(os.path.join(out, "summary.json"), "w") as fh:
