@@ -789,6 +789,13 @@ def main():
     lines.append("## Model comparison and predictions\n")
     for label, group in (("D10", d10), ("D5", d5)):
         model_table(os.path.join(out, "fit", f"{label}-model.json"), label, lines)
+        floored = [i for i in group if i["at_floor"]]
+        if floored and os.path.exists(os.path.join(out, "fit", f"{label}-model.json")):
+            lines.append(
+                f"The {label} fits include the floor-limited impacts ("
+                + ", ".join(f"{i['v0']:g} m/s" for i in floored)
+                + ", Fig. 3): there the floor's resistance enters the fitted h and f at depth, "
+                "and no Poncelet form has a floor.\n")
         predictions(out, group, label, summary, lines)
     if VERDICTS:
         table = ["## Where this run agrees with the paper and where it does not\n",
