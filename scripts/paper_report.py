@@ -353,6 +353,11 @@ def fig2_dynamics(d10, d5, out, summary, lines):
                                  mark + "-", label=label)
             halted_late = [i for i in group if lifted(i)]
             bound = [i for i in group if i["t_halt"] is None]
+            floor = [i for i in group if i["at_floor"]]
+            if floor:
+                axes[2].plot([i["v0"] for i in floor], [stop_time(i) * 1e3 for i in floor], "x",
+                             color=line.get_color(), ms=10,
+                             label=f"{label}: at the floor (< {FLOOR_GRAINS:g} d_g above it)")
             if halted_late:
                 axes[2].plot([i["v0"] for i in halted_late], [stop_time(i) * 1e3 for i in halted_late],
                              mark,
@@ -517,8 +522,10 @@ def fig4_force(d10, fit10, out, summary, lines):
         lines.append("*(needs the D = 10 d_g impacts and their fit)*\n")
         return
     h1, h2, z_s, k = fit10
-    z, v, F = (np.concatenate([i[key] for i in d10]) for key in ("z", "v", "F_avg"))
-    moving = v > 0.02 * np.concatenate([np.full(len(i["v"]), i["v0"]) for i in d10])
+    # The bed's drag only: impacts the floor stopped (mark_floor) are left out, as from the fits.
+    used = [i for i in d10 if not i["at_floor"]] or d10
+    z, v, F = (np.concatenate([i[key] for i in used]) for key in ("z", "v", "F_avg"))
+    moving = v > 0.02 * np.concatenate([np.full(len(i["v"]), i["v0"]) for i in used])
     z, v, F = z[moving], v[moving], F[moving]
     early, late = z < z_s, z >= z_s
 
@@ -556,7 +563,10 @@ def fig4_force(d10, fit10, out, summary, lines):
     lines += [
         f"![force-speed]({figure})\n",
         "The regimes are split at the two-regime fit's switch depth z_s = "
-        f"{z_s * 1e3:.2f} mm; k = {k:.1f} N/m from the same fit.\n",
+        f"{z_s * 1e3:.2f} mm; k = {k:.1f} N/m from the same fit"
+        + (" (the floor-limited impacts at "
+           + ", ".join(f"{i['v0']:g}" for i in d10 if i not in used) + " m/s left out)"
+           if len(used) < len(d10) else "") + ".\n",
         "| coefficient of v² (kg/m) | early (z < z_s) | late (z ≥ z_s) | ratio |",
         "| --- | --- | --- | --- |",
         f"| least squares on ⟨F⟩ | {shown(c_early, '.3f')} | {shown(c_late, '.3f')} | "
@@ -790,12 +800,26 @@ def main():
     for label, group in (("D10", d10), ("D5", d5)):
         model_table(os.path.join(out, "fit", f"{label}-model.json"), label, lines)
         floored = [i for i in group if i["at_floor"]]
-        if floored and os.path.exists(os.path.join(out, "fit", f"{label}-model.json")):
-            lines.append(
-                f"The {label} fits include the floor-limited impacts ("
-                + ", ".join(f"{i['v0']:g} m/s" for i in floored)
-                + ", Fig. 3): there the floor's resistance enters the fitted h and f at depth, "
-                "and no Poncelet form has a floor.\n")
+        left_out = os.path.join(out, "fit", f"{label}-floor-limited.csv")
+        if os.path.exists(os.path.join(out, "fit", f"{label}-model.json")) and (
+                floored or os.path.exists(left_out)):
+            speeds = []
+            if os.path.exists(left_out):
+                with open(left_out) as fh:
+                    speeds = [row.split(",")[0] for row in fh if row.strip()]
+            if speeds:
+                lines.append(
+                    f"The {label} fits and the predictive test leave out the floor-limited impacts "
+                    f"({', '.join(v + ' m/s' for v in speeds)}, Fig. 3; "
+                    "`scripts/floor_clearance.py`): no Poncelet form has a floor, and the floor's "
+                    "resistance would enter the fitted h and f at depth. The table below still "
+                    "compares the model with them.\n")
+            elif floored:
+                lines.append(
+                    f"The {label} fits include the floor-limited impacts ("
+                    + ", ".join(f"{i['v0']:g} m/s" for i in floored)
+                    + ", Fig. 3): there the floor's resistance enters the fitted h and f at depth, "
+                    "and no Poncelet form has a floor.\n")
         predictions(out, group, label, summary, lines)
     if VERDICTS:
         table = ["## Where this run agrees with the paper and where it does not\n",
