@@ -24,8 +24,10 @@ def depth_and_scene(path):
     if path.endswith(".h5"):
         with h5py.File(path, "r") as f:
             return float(pr.attr(f, "depth")), pr.attr(f, "scene", ""), float(pr.attr(f, "v0"))
-    meta, _ = pr.read_commented_csv(path)
-    return float(meta["depth"]), "", float(meta["v0"])
+    meta, data = pr.read_commented_csv(path)  # any poncelet_fit CSV: the depth is its deepest z
+    depth = float(meta["depth"]) if "depth" in meta else float(max(data["z"]))
+    v0 = float(meta["v0"]) if "v0" in meta else float("nan")
+    return depth, "", v0
 
 
 def main():
@@ -37,6 +39,11 @@ def main():
     a = ap.parse_args()
     bed = pr.bed_stats(os.path.join(a.results, "bed", "bed.h5"), a.reference)
     height = bed["height"] if bed else None
+    if height is None:  # no bed known: nothing to test against, every trace is kept
+        print("\n".join(a.traces))
+        if a.left_out:
+            open(a.left_out, "w").close()
+        return
     kept, out = [], []
     for path in a.traces:
         depth, scene, v0 = depth_and_scene(path)
