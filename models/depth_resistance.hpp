@@ -7,11 +7,12 @@
 //
 // How to add a form: write a class deriving from DepthResistance in models/forms/
 // (parameters as ParameterSpec rows, force(), force_slope(), limit_force(), clone(),
-// and decayed_integral() if it has a closed form), then add one line to
+// and integrate_decayed() if it has a closed form), then add one line to
 // models/form_registry.cpp. Neither solver changes.
 
 #include <memory>
 
+#include "models/exponential_moments.hpp"
 #include "models/parametric_form.hpp"
 
 namespace gi::models {
@@ -24,8 +25,15 @@ class DepthResistance : public ParametricForm {
   // come to rest where f >= m g.
   virtual double limit_force() const = 0;
   // I(a, z0, z1) = ∫_{z0}^{z1} exp(-a (z1 - s)) f(s) ds  [N·m], a >= 0 in 1/m, 0 <= z0 <= z1.
-  // The default is adaptive Gauss–Kronrod quadrature; forms with a closed form override it.
-  virtual double decayed_integral(double a, double z0, double z1) const;
+  double decayed_integral(double a, double z0, double z1) const {
+    return integrate_decayed(a, z0, z1, decay(a, z1 - z0));
+  }
+  // The same with k = decay(a, z1 - z0) given: the depth-space solver has it at every u(z),
+  // and a closed form built on e^{-aΔ} or the moments eps_n(aΔ) takes them from it. The default
+  // is decayed_integral_by_quadrature; forms with a closed form override it.
+  virtual double integrate_decayed(double a, double z0, double z1, const Decay& k) const;
+  // Adaptive Gauss–Kronrod quadrature of I, the reference the closed forms are tested against.
+  double decayed_integral_by_quadrature(double a, double z0, double z1) const;
   virtual std::unique_ptr<DepthResistance> clone() const = 0;
 
  protected:

@@ -23,7 +23,8 @@ import paper_report as pr  # noqa: E402
 def depth_and_scene(path):
     if path.endswith(".h5"):
         with h5py.File(path, "r") as f:
-            return float(pr.attr(f, "depth")), pr.attr(f, "scene", ""), float(pr.attr(f, "v0"))
+            header = pr.impact_header(f, path)
+        return header["depth"], header["scene"], header["v0"]
     meta, data = pr.read_commented_csv(path)  # any poncelet_fit CSV: the depth is its deepest z
     depth = float(meta["depth"]) if "depth" in meta else float(max(data["z"]))
     v0 = float(meta["v0"]) if "v0" in meta else float("nan")

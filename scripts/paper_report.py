@@ -99,6 +99,25 @@ def load_reference_trace(path):
     return item
 
 
+def impact_header(f, path):
+    """The root attributes of one dem_run impact file (open h5py File f), without its traces."""
+    return {
+        "path": path,
+        "v0": float(attr(f, "v0")),
+        "mass": float(attr(f, "mass")),
+        "diameter": float(attr(f, "diameter")),
+        "g": float(attr(f, "g", 9.81)),
+        "depth": float(attr(f, "depth")),
+        "t_stop": float(attr(f, "t_stop")),
+        "ended": attr(f, "ended"),
+        "wall": float(attr(f, "wall_seconds", math.nan)),
+        "scene": attr(f, "scene", ""),
+        # dem_run's halt, when it wrote one (files from before it did: add_halt)
+        "t_halt": float(attr(f, "t_halt")) if "t_halt" in f.attrs else None,
+        "depth_halt": float(attr(f, "depth_halt")) if "depth_halt" in f.attrs else None,
+    }
+
+
 def load_impacts(folder, reference=None, label=None):
     """The impacts in folder (HDF5), then those of reference/traces/LABEL-v*.csv not in it."""
     out = []
@@ -107,20 +126,7 @@ def load_impacts(folder, reference=None, label=None):
             continue
         with h5py.File(path, "r") as f:
             tr = f["trace"]
-            item = {
-                "path": path,
-                "v0": float(attr(f, "v0")),
-                "mass": float(attr(f, "mass")),
-                "diameter": float(attr(f, "diameter")),
-                "g": float(attr(f, "g", 9.81)),
-                "depth": float(attr(f, "depth")),
-                "t_stop": float(attr(f, "t_stop")),
-                "ended": attr(f, "ended"),
-                "wall": float(attr(f, "wall_seconds", math.nan)),
-                "scene": attr(f, "scene", ""),
-                # dem_run's halt, when it wrote one (files from before it did: add_halt)
-                "t_halt": float(attr(f, "t_halt")) if "t_halt" in f.attrs else None,
-                "depth_halt": float(attr(f, "depth_halt")) if "depth_halt" in f.attrs else None,
+            item = impact_header(f, path) | {
                 "t": tr["t"][:],
                 "z": tr["z"][:],
                 "v": tr["v"][:],

@@ -113,7 +113,8 @@ double ExponentialResistance::force_slope(double z) const {
 //   x0 >= 0:      J = λ√π/2 [e^{-aL - (z0/λ)²} erfcx(x0) - e^{-(z1/λ)²} erfcx(x1)]
 //   x1 <= 0:      J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)]
 //   x0 < 0 < x1:  J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 + erf(-x0)]
-double ExponentialResistance::decayed_integral(double a, double z0, double z1) const {
+double ExponentialResistance::integrate_decayed(double a, double z0, double z1,
+                                                const Decay& k) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
   const double y1_sq = (z1 / lam) * (z1 / lam);
@@ -123,16 +124,16 @@ double ExponentialResistance::decayed_integral(double a, double z0, double z1) c
   const double y0 = z0 / lam, y1 = z1 / lam;
   const double x0 = y0 - c, x1 = y1 - c;
   const double scale = 0.5 * lam * std::sqrt(std::numbers::pi);
+  // e^{-aL} and (1 - e^{-aL})/a come with k.
   double j;
   if (x0 >= 0.0) {
-    j = scale * (std::exp(-a * length - y0 * y0) * erfcx(x0) - std::exp(-y1 * y1) * erfcx(x1));
+    j = scale * (k.factor * std::exp(-y0 * y0) * erfcx(x0) - std::exp(-y1 * y1) * erfcx(x1));
   } else if (x1 <= 0.0) {
-    j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - std::exp(-a * length - y0 * y0) * erfcx(-x0));
+    j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
     j = scale * std::exp((x1 - y1) * (x1 + y1)) * (std::erf(x1) + std::erf(-x0));
   }
-  const double plain = a > 0.0 ? -std::expm1(-a * length) / a : length;
-  return f_inf() * (plain - j);
+  return f_inf() * (k.length - j);
 }
 
 }  // namespace gi::models

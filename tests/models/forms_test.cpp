@@ -58,7 +58,7 @@ TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
                           std::pair{0.0, 1e-6}, std::pair{1e-7, 1e-4}, std::pair{1e-3, 1.4e-3},
                           std::pair{1.4e-3, 1.6e-3}, std::pair{0.05, 0.0500001}}) {
       const double closed = f->decayed_integral(a, z0, z1);
-      const double numeric = f->DepthResistance::decayed_integral(a, z0, z1);
+      const double numeric = f->decayed_integral_by_quadrature(a, z0, z1);
       EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
           << GetParam() << " a=" << a << " [" << z0 << "," << z1 << "]";
     }
