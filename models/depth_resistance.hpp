@@ -28,10 +28,10 @@ class DepthResistance : public ParametricForm {
   double decayed_integral(double a, double z0, double z1) const {
     return integrate_decayed(a, z0, z1, decay(a, z1 - z0));
   }
-  // The same with k = decay(a, z1 - z0) given: the depth-space solver has it at every u(z),
-  // and a closed form built on e^{-aΔ} or the moments eps_n(aΔ) takes them from it. The default
-  // is decayed_integral_by_quadrature; forms with a closed form override it.
-  virtual double integrate_decayed(double a, double z0, double z1, const Decay& k) const;
+  // The same with k = decay(a, z1 - z0) given: the depth-space solver has it at every u(z), and
+  // a closed form that needs e^{-aΔ} or ∫_0^Δ e^{-ar} dr takes them from it (the exponential
+  // form). The default is decayed_integral_by_quadrature; forms with a closed form override it.
+  virtual double integrate_decayed(double a, double z0, double z1, Decay k) const;
   // Adaptive Gauss–Kronrod quadrature of I, the reference the closed forms are tested against.
   double decayed_integral_by_quadrature(double a, double z0, double z1) const;
   virtual std::unique_ptr<DepthResistance> clone() const = 0;

@@ -94,36 +94,21 @@ inline ExponentialMoments exponential_moments(double x) {
 // e^{-aΔ} and ∫_0^Δ e^{-a r} dr = Δ eps_0(aΔ) together, a >= 0, Δ >= 0. Below aΔ = 1 both come
 // from one polynomial, eps_0 (e^{-x} = 1 - x eps_0(x) loses nothing there, e^{-x} >= 1/e),
 // instead of an exp and an expm1: the depth-space solver needs the pair at every u(z), and
-// hands it on to the form's decayed integral (DepthResistance), which reuses eps_0 and e^{-x}.
+// hands it on to the form's decayed integral (DepthResistance::integrate_decayed). Two doubles,
+// so that it travels in registers (passing a larger struct through the virtual call measured
+// slower than recomputing, benchmarks.md).
 struct Decay {
-  double x;       // aΔ
-  double eps0;    // eps_0(aΔ)
   double factor;  // e^{-aΔ}
-  double length;  // ∫_0^Δ e^{-a r} dr = Δ eps_0, m
+  double length;  // ∫_0^Δ e^{-a r} dr, m
 };
 inline Decay decay(double a, double delta) {
   const double x = a * delta;
   if (x < 1.0) {
     const double eps0 = detail::small_moment(0, x);
-    return {x, eps0, 1.0 - x * eps0, delta * eps0};
+    return {1.0 - x * eps0, delta * eps0};
   }
   const double e = std::exp(-x);
-  return {x, (1.0 - e) / x, e, (1.0 - e) / a};  // no cancellation: e <= 1/e here
-}
-
-// eps_0..eps_2 at the decay's x, from what it already holds: eps_0, and e^{-x} for the
-// recurrence above x = 1 (the same values as exponential_moments(k.x)).
-inline ExponentialMoments exponential_moments(const Decay& k) {
-  if (k.x < 1.0) {
-    using detail::small_moment;
-    return {k.eps0, small_moment(1, k.x), small_moment(2, k.x)};
-  }
-  const double eps1 = (k.eps0 - k.factor) / k.x;
-  return {k.eps0, eps1, (2.0 * eps1 - k.factor) / k.x};
-}
-// eps_1 alone, for forms that need no eps_2.
-inline double first_moment(const Decay& k) {
-  return k.x < 1.0 ? detail::small_moment(1, k.x) : (k.eps0 - k.factor) / k.x;
+  return {e, (1.0 - e) / a};  // no cancellation: e <= 1/e here
 }
 
 }  // namespace gi::models

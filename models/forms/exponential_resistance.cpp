@@ -113,8 +113,7 @@ double ExponentialResistance::force_slope(double z) const {
 //   x0 >= 0:      J = λ√π/2 [e^{-aL - (z0/λ)²} erfcx(x0) - e^{-(z1/λ)²} erfcx(x1)]
 //   x1 <= 0:      J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)]
 //   x0 < 0 < x1:  J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 + erf(-x0)]
-double ExponentialResistance::integrate_decayed(double a, double z0, double z1,
-                                                const Decay& k) const {
+double ExponentialResistance::integrate_decayed(double a, double z0, double z1, Decay k) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
   const double y1_sq = (z1 / lam) * (z1 / lam);

@@ -22,11 +22,11 @@ double LinearResistance::limit_force() const {
 }
 
 // With r = z1 - s: k ∫_0^Δ e^{-a r} (z0 + Δ - r) dr = k Δ [z0 eps0 + Δ (eps0 - eps1)].
-double LinearResistance::integrate_decayed(double, double z0, double z1, const Decay& d) const {
+double LinearResistance::integrate_decayed(double a, double z0, double z1, Decay) const {
   const double delta = z1 - z0;
   if (!(delta > 0.0)) return 0.0;
-  const double eps0 = d.eps0, eps1 = first_moment(d);
-  return k() * delta * (z0 * eps0 + delta * (eps0 - eps1));
+  const auto eps = exponential_moments(a * delta);
+  return k() * delta * (z0 * eps.eps0 + delta * (eps.eps0 - eps.eps1));
 }
 
 }  // namespace gi::models
