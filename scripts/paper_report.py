@@ -505,8 +505,34 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         lines.append(f"{label}: log–log slope of d(H) {num(s['slope'], '.3f')} over all H, "
                      f"{num(s['slope_small_H'], '.3f')} over the lower half (Uehara: 1/3; "
                      "– where fewer than two impacts).")
+    size = size_exponents(d10, d5)
+    if size:
+        summary["size_exponent"] = size
+        lines.append("Between the two sizes, at the speeds both have clear of the floor: d / H^(1/3) "
+                     "scales as D^x with x = " + ", ".join(
+                         f"{e['x']:.2f} at {e['v0']:g} m/s" for e in size) +
+                     " (Uehara: x = 2/3).")
+        verdict("Uehara's D^(2/3) between the two projectile sizes",
+                "x = " + ", ".join(f"{e['x']:.2f}" for e in size) + " (d / H^(1/3) ∝ D^x)",
+                all(abs(e["x"] - 2 / 3) <= 0.1 for e in size))
     lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
                  "for the smaller projectile.\n")
+
+
+def size_exponents(d10, d5):
+    """x in d / H^(1/3) ∝ D^x between the two projectile sizes (Uehara's law: 2/3), for each v0
+    that both sizes have with neither impact floor-limited: the depth with the 1/3 law's H
+    dependence taken out, since at equal v0 the two H differ by the depth."""
+    big = {i["v0"]: i for i in d10 if not i["at_floor"]}
+    out = []
+    for small in d5:
+        b = big.get(small["v0"])
+        if b is None or small["at_floor"] or not (b["diameter"] > small["diameter"]):
+            continue
+        scaled = [i["depth"] / (i["v0"] ** 2 / (2 * i["g"]) + i["depth"]) ** (1 / 3) for i in (b, small)]
+        out.append({"v0": small["v0"],
+                    "x": math.log(scaled[0] / scaled[1]) / math.log(b["diameter"] / small["diameter"])})
+    return out
 
 
 def two_regime_linear(model_json):
