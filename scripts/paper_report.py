@@ -523,10 +523,10 @@ def size_exponents(d10, d5):
     """x in d / H^(1/3) ∝ D^x between the two projectile sizes (Uehara's law: 2/3), for each v0
     that both sizes have with neither impact floor-limited: the depth with the 1/3 law's H
     dependence taken out, since at equal v0 the two H differ by the depth."""
-    big = {i["v0"]: i for i in d10 if not i["at_floor"]}
+    big = {round(i["v0"], 6): i for i in d10 if not i["at_floor"]}  # speeds to a µm/s
     out = []
     for small in d5:
-        b = big.get(small["v0"])
+        b = big.get(round(small["v0"], 6))
         if b is None or small["at_floor"] or not (b["diameter"] > small["diameter"]):
             continue
         scaled = [i["depth"] / (i["v0"] ** 2 / (2 * i["g"]) + i["depth"]) ** (1 / 3) for i in (b, small)]
