@@ -49,7 +49,7 @@ def main():
     for path in a.traces:
         depth, scene, v0 = depth_and_scene(path)
         item = {"depth": depth}
-        pr.mark_floor([item], height, pr.grain_diameter(scene or (bed or {}).get("scene", "")))
+        pr.mark_floor([item], height, pr.grain_diameter(scene or bed.get("scene", "")))
         (out if item["at_floor"] else kept).append((path, v0, item["clearance"]))
     if not kept:  # nothing clear of the floor: fit them all rather than nothing
         print("floor_clearance: every trace ended at the floor; keeping them all", file=sys.stderr)

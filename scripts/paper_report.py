@@ -246,6 +246,11 @@ def verdict(statement, ours, agrees):
     VERDICTS.append((statement, ours, "agrees" if agrees else "differs"))
 
 
+def drop_height(i):
+    """The total drop height H = v0²/2g + d of one impact (Fig. 3's abscissa), m."""
+    return i["v0"] ** 2 / (2 * i["g"]) + i["depth"]
+
+
 def uehara(mu, rho_p, rho_g, D, H):
     return 0.14 / mu * math.sqrt(rho_p / rho_g) * D ** (2 / 3) * np.asarray(H) ** (1 / 3)
 
@@ -452,7 +457,7 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
             continue
         D = group[0]["diameter"]
         rho_p = group[0]["mass"] / (math.pi / 6 * D ** 3)
-        H = np.array([i["v0"] ** 2 / (2 * i["g"]) + i["depth"] for i in group])
+        H = np.array([drop_height(i) for i in group])
         d = np.array([i["depth"] for i in group])
         line = ax.loglog(H, d * 1e3, mark, mfc="none", label=label)[0]
         floor = np.array([i["at_floor"] for i in group])
@@ -529,7 +534,7 @@ def size_exponents(d10, d5):
         b = big.get(round(small["v0"], 6))
         if b is None or small["at_floor"] or not (b["diameter"] > small["diameter"]):
             continue
-        scaled = [i["depth"] / (i["v0"] ** 2 / (2 * i["g"]) + i["depth"]) ** (1 / 3) for i in (b, small)]
+        scaled = [i["depth"] / drop_height(i) ** (1 / 3) for i in (b, small)]
         out.append({"v0": small["v0"],
                     "x": math.log(scaled[0] / scaled[1]) / math.log(b["diameter"] / small["diameter"])})
     return out
@@ -597,7 +602,7 @@ def fig4_force(d10, fit10, out, summary, lines):
         "The regimes are split at the two-regime fit's switch depth z_s = "
         f"{z_s * 1e3:.2f} mm; k = {k:.1f} N/m from the same fit"
         + (" (the floor-limited impacts at "
-           + ", ".join(f"{i['v0']:g}" for i in d10 if i not in used) + " m/s left out)"
+           + ", ".join(f"{i['v0']:g}" for i in d10 if i["at_floor"]) + " m/s left out)"
            if len(used) < len(d10) else "") + ".\n",
         "| coefficient of v² (kg/m) | early (z < z_s) | late (z ≥ z_s) | ratio |",
         "| --- | --- | --- | --- |",
@@ -833,8 +838,7 @@ def main():
         model_table(os.path.join(out, "fit", f"{label}-model.json"), label, lines)
         floored = [i for i in group if i["at_floor"]]
         left_out = os.path.join(out, "fit", f"{label}-floor-limited.csv")
-        if os.path.exists(os.path.join(out, "fit", f"{label}-model.json")) and (
-                floored or os.path.exists(left_out)):
+        if os.path.exists(os.path.join(out, "fit", f"{label}-model.json")):
             speeds = []
             if os.path.exists(left_out):
                 with open(left_out) as fh:
