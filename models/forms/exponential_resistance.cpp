@@ -107,12 +107,16 @@ double ExponentialResistance::force_slope(double z) const {
 }
 
 // ∫ e^{-a(z1-s)} f_inf (1 - e^{-(s/λ)²}) ds = f_inf [(1 - e^{-aL})/a - J],  L = z1 - z0, and
-// completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 - erf
-// x0]. The erf difference is written with erfcx on the side where it would cancel, which also keeps
-// every exponent <= 0:
-//   x0 >= 0:      J = λ√π/2 [e^{-aL - (z0/λ)²} erfcx(x0) - e^{-(z1/λ)²} erfcx(x1)]
-//   x1 <= 0:      J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)]
-//   x0 < 0 < x1:  J = λ√π/2 e^{x1² - (z1/λ)²} [erf x1 + erf(-x0)]
+// completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 E [erf x1 - erf x0] with
+// E = e^{x1² - (z1/λ)²} = e^{c (c - 2 z1/λ)}: one exp, and the erf difference taken on the
+// side where it does not cancel beyond the difference itself:
+//   x0 >= 0:      erfc x0 - erfc x1       (E <= 1: nothing overflows; what underflows is
+//                                          below 1e-290 of the result)
+//   x1 <= 0:      erfc(-x1) - erfc(-x0)   (E up to e^{x1²}: this way while -x1 < 25)
+//   x0 < 0 < x1:  erf x1 + erf(-x0)       (E <= 1)
+// Further left (-x1 >= 25, a thick decay with c > 25 above z1) each term keeps its own
+// scaling, J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)], every exponent
+// <= 0.
 double ExponentialResistance::integrate_decayed(double a, double z0, double z1, Decay k) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
@@ -125,12 +129,16 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   const double scale = 0.5 * lam * std::sqrt(std::numbers::pi);
   // e^{-aL} and (1 - e^{-aL})/a come with k.
   double j;
-  if (x0 >= 0.0) {
-    j = scale * (k.factor * std::exp(-y0 * y0) * erfcx(x0) - std::exp(-y1 * y1) * erfcx(x1));
-  } else if (x1 <= 0.0) {
+  if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
-    j = scale * std::exp((x1 - y1) * (x1 + y1)) * (std::erf(x1) + std::erf(-x0));
+    const double e = std::exp(c * (c - 2.0 * y1));
+    if (x0 >= 0.0)
+      j = scale * e * (std::erfc(x0) - std::erfc(x1));
+    else if (x1 <= 0.0)
+      j = scale * e * (std::erfc(-x1) - std::erfc(-x0));
+    else
+      j = scale * e * (std::erf(x1) + std::erf(-x0));
   }
   return f_inf() * (k.length - j);
 }

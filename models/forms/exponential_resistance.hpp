@@ -19,7 +19,8 @@ class ExponentialResistance final : public DepthResistance {
   double force(double z) const override;
   double force_slope(double z) const override;
   double limit_force() const override { return f_inf(); }
-  // Closed form through the scaled complementary error function (no quadrature).
+  // Closed form through one exp and an erf or erfc pair (erfcx far from the centre of the
+  // completed square); no quadrature.
   double integrate_decayed(double a, double z0, double z1, Decay k) const override;
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<ExponentialResistance>(*this);

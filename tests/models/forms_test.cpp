@@ -65,6 +65,30 @@ TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
   }
 }
 
+// The exponential form's closed form takes the erf difference one of four ways, by where the
+// completed square's centre c = aλ/2 lies against z0/λ and z1/λ (and the fourth, c > z1/λ + 25,
+// with each term scaled apart). Every way, and both sides of each switch, against quadrature.
+TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
+  auto f = make_depth_resistance("exponential");
+  const double lambda = 0.01;
+  f->set_parameters(std::vector{2.0, lambda});
+  for (double c : {0.0, 0.3, 3.0, 24.0, 24.99, 25.01, 27.0, 60.0}) {
+    const double a = 2.0 * c / lambda;
+    for (auto [y0, y1] : {std::pair{0.0, 0.5}, std::pair{0.0, 3.0}, std::pair{0.5, 2.5},
+                          std::pair{2.0, 5.0}, std::pair{0.0, 30.0}, std::pair{1.0, 26.0},
+                          std::pair{c - 1.0, c + 1.0}, std::pair{c + 0.5, c + 4.0},
+                          std::pair{c - 26.0, c - 25.02}, std::pair{c - 30.0, c - 24.98}}) {
+      if (y0 < 0.0 || !(y1 > y0)) continue;
+      const double z0 = y0 * lambda, z1 = y1 * lambda;
+      const double closed = f->decayed_integral(a, z0, z1);
+      const double numeric = f->decayed_integral_by_quadrature(a, z0, z1);
+      ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
+      EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
+          << "c=" << c << " [" << y0 << "," << y1 << "] lambda";
+    }
+  }
+}
+
 TEST_P(DepthForms, ValidateRejectsOutOfRangeAndNonFinite) {
   auto f = make_depth_resistance(GetParam());
   const auto specs = f->parameter_specs();
