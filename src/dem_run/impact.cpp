@@ -230,6 +230,10 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
   auto last_report = std::chrono::steady_clock::now();
   auto last_checkpoint = last_report;
   long steps_at_report = e.steps();
+  // The rate shown is a moving average over reports (weight 0.3 for the newest), so that one
+  // interval that spans a pause (a job suspended with SIGSTOP, Ctrl-Z, a slow checkpoint) does
+  // not show a rate and an ETA a thousand times off for the next minute of a log.
+  double rate = 0.0;
   r.ended = "t_max";
   while (true) {
     double t = 0.0;
@@ -288,7 +292,9 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
       if (since > 0.5) {
         ImpactProgress p;
         p.time = t, p.t_max = scene.run.t_max, p.depth = r.z.back(), p.speed = r.v.back();
-        p.steps_per_second = static_cast<double>(e.steps() - steps_at_report) / since;
+        const double recent = static_cast<double>(e.steps() - steps_at_report) / since;
+        rate = rate > 0.0 ? 0.3 * recent + 0.7 * rate : recent;
+        p.steps_per_second = rate;
         // To t_max, or to the halt's end once halted: an upper bound (rest may come sooner).
         const double end = r.t_halt >= 0.0 && scene.run.after_halt > 0.0
                                ? std::min(scene.run.t_max, r.t_halt + scene.run.after_halt)
