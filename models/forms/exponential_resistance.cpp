@@ -85,6 +85,27 @@ double thin_decayed_integral(double f_inf, double lambda, double a, double z0, d
   const double f1 = -f_inf * std::expm1(-y * y);
   return length * (f1 * eps[0] - f_inf * std::exp(-y * y) * sum);
 }
+
+// The depth-space solver evaluates the integral many times with one end fixed (u(z) forward
+// from a region's start, and backward from its stop), so the erf term of that end, and going
+// backward the exponential too, repeat their arguments from call to call. A one-entry memo per
+// term, keyed by the function and its exact argument: a hit returns the very bits the call
+// would, so results do not depend on the order of calls; thread_local, so that a const form
+// shared by threads stays safe.
+enum class Fn { exp, erf, erfc };
+struct Memo {
+  Fn fn = Fn::exp;
+  double arg = std::numeric_limits<double>::quiet_NaN();  // never equal: the first call misses
+  double value = 0.0;
+};
+thread_local Memo memo_lo, memo_hi, memo_exp;  // the z0 end's term, the z1 end's, the factor
+
+double memoized(Memo& m, Fn fn, double arg) {
+  if (arg == m.arg && fn == m.fn) return m.value;
+  m.fn = fn, m.arg = arg;
+  m.value = fn == Fn::exp ? std::exp(arg) : fn == Fn::erf ? std::erf(arg) : std::erfc(arg);
+  return m.value;
+}
 }  // namespace
 
 ExponentialResistance::ExponentialResistance(double f_inf, double lambda) : DepthResistance(2) {
@@ -132,13 +153,13 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
-    const double e = std::exp(c * (c - 2.0 * y1));
+    const double e = memoized(memo_exp, Fn::exp, c * (c - 2.0 * y1));
     if (x0 >= 0.0)
-      j = scale * e * (std::erfc(x0) - std::erfc(x1));
+      j = scale * e * (memoized(memo_lo, Fn::erfc, x0) - memoized(memo_hi, Fn::erfc, x1));
     else if (x1 <= 0.0)
-      j = scale * e * (std::erfc(-x1) - std::erfc(-x0));
+      j = scale * e * (memoized(memo_hi, Fn::erfc, -x1) - memoized(memo_lo, Fn::erfc, -x0));
     else
-      j = scale * e * (std::erf(x1) + std::erf(-x0));
+      j = scale * e * (memoized(memo_hi, Fn::erf, x1) + memoized(memo_lo, Fn::erf, -x0));
   }
   return f_inf() * (k.length - j);
 }

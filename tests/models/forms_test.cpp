@@ -89,6 +89,28 @@ TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
   }
 }
 
+// The exponential form memoizes the erf term of a repeated end (the solver's fixed end): a
+// memo hit must give the bits a fresh call gives, whatever the order of the calls.
+TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
+  auto f = make_depth_resistance("exponential");
+  f->set_parameters(std::vector{2.0, 0.01});
+  std::vector<std::pair<double, double>> ends;
+  for (double z : {0.004, 0.011, 0.02, 0.035, 0.06}) ends.push_back({0.002, z});  // z0 fixed
+  for (double z : {0.0, 0.004, 0.011, 0.02, 0.03}) ends.push_back({z, 0.035});    // z1 fixed
+  for (double a : {0.0, 30.0, 4000.0}) {
+    std::vector<double> forward, backward(ends.size());
+    for (auto [z0, z1] : ends) forward.push_back(f->decayed_integral(a, z0, z1));
+    for (std::size_t i = ends.size(); i-- > 0;)
+      backward[i] = f->decayed_integral(a, ends[i].first, ends[i].second);
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      EXPECT_EQ(forward[i], backward[i]) << "a=" << a << " [" << ends[i].first << ","
+                                         << ends[i].second << "]";
+      const double numeric = f->decayed_integral_by_quadrature(a, ends[i].first, ends[i].second);
+      EXPECT_NEAR(forward[i], numeric, 1e-12 * std::abs(numeric) + 1e-300);
+    }
+  }
+}
+
 TEST_P(DepthForms, ValidateRejectsOutOfRangeAndNonFinite) {
   auto f = make_depth_resistance(GetParam());
   const auto specs = f->parameter_specs();
