@@ -84,7 +84,7 @@ TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
       const double numeric = f->decayed_integral_by_quadrature(a, z0, z1);
       ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
       EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
-          << "c=" << c << " [" << y0 << "," << y1 << "] lambda";
+          << "c=" << c << " [" << y0 << "," << y1 << "] (z / lambda)";
     }
   }
 }
