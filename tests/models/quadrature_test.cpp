@@ -3,23 +3,67 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <utility>
 
 namespace gi::models {
 namespace {
 
-// The 21-point Gauss–Kronrod rule integrates polynomials up to degree 3·10 + 1 = 31 exactly;
-// degree 32 is the first it misses.
-TEST(Quadrature, KronrodRuleIsExactForPolynomialsUpToDegree31) {
-  for (int n = 0; n <= 31; ++n) {
-    const auto r =
-        integrate_adaptive([n](double x) { return std::pow(x, n); }, 0.0, 2.0, 1e-15, 0.0, 1);
-    EXPECT_NEAR(r.value, std::pow(2.0, n + 1) / (n + 1), 1e-13 * std::pow(2.0, n + 1)) << n;
+// The 21-point Gauss–Kronrod rule integrates polynomials up to degree 3·10 + 1 = 31 exactly,
+// Patterson's 43-point extension up to 3·21 + 1 = 64, the 87-point one up to 3·43 + 1 = 130.
+// Each is checked on every monomial on [0, 2] up to its degree, and on [-1, 1] with the squared
+// Legendre polynomials P_n² (∫ = 2 / (2n + 1)): the one of the first even degree above the rule's
+// must be missed a hundred times above that check (P_66² by 7e-10 with 87 points), or the rule
+// is not the one claimed.
+double rule(int points, const std::function<double(double)>& f, double a, double b) {
+  if (points == 21) {
+    double value = 0.0, error = 0.0;
+    detail::kronrod21(f, a, b, value, error);
+    return value;
   }
-  // x^32 on [-1, 1]: the rule's error is of order 1e-10 of the integral, far above rounding.
-  const auto r =
-      integrate_adaptive([](double x) { return std::pow(x, 32); }, -1.0, 1.0, 1e-15, 0.0, 1);
-  EXPECT_GT(std::abs(r.value - 2.0 / 33.0), 1e-14);
+  const auto r = detail::progressive_rule(f, a, b, -1.0, -1.0, points);  // no early stop
+  EXPECT_EQ(r.evaluations, points);
+  return r.value;
+}
+
+class RuleDegree : public ::testing::TestWithParam<std::pair<int, int>> {};
+
+TEST_P(RuleDegree, ExactUpToItsDegreeAndNotBeyond) {
+  const auto [points, degree] = GetParam();
+  for (int n = 0; n <= degree; ++n) {
+    const double exact = std::pow(2.0, n + 1) / (n + 1);
+    EXPECT_NEAR(rule(
+                    points, [n](double x) { return std::pow(x, n); }, 0.0, 2.0),
+                exact, 1e-13 * exact)
+        << "x^" << n << ", " << points << " points";
+  }
+  for (int n = 0; 2 * n <= degree + 2; ++n) {
+    const double exact = 2.0 / (2 * n + 1);
+    const double value = rule(
+        points, [n](double x) { return std::pow(std::legendre(unsigned(n), x), 2); }, -1.0, 1.0);
+    if (2 * n <= degree)
+      EXPECT_NEAR(value, exact, 1e-13) << "P_" << n << "^2, " << points << " points";
+    else
+      EXPECT_GT(std::abs(value - exact), 1e-11) << "P_" << n << "^2, " << points << " points";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(KronrodAndPatterson, RuleDegree,
+                         ::testing::Values(std::pair{21, 31}, std::pair{43, 64},
+                                           std::pair{87, 130}));
+
+// A smooth integrand the 21-point rule resolves but cannot vouch for: the extensions finish it
+// on the one interval, cheaper than a bisection (21 + 42 evaluations).
+TEST(Quadrature, SmoothIntegrandEndsInTheExtensionsWithoutBisection) {
+  const auto r = integrate_adaptive([](double x) { return std::exp(x) * std::cos(12.0 * x); }, -1.0,
+                                    1.0, 1e-12, 0.0, 64);
+  // ∫ e^x cos(kx) = e^x (cos kx + k sin kx) / (1 + k²)
+  auto antiderivative = [](double x) {
+    return std::exp(x) * (std::cos(12.0 * x) + 12.0 * std::sin(12.0 * x)) / 145.0;
+  };
+  EXPECT_NEAR(r.value, antiderivative(1.0) - antiderivative(-1.0), 1e-14);
+  EXPECT_TRUE(r.evaluations == 43 || r.evaluations == 87) << r.evaluations;
 }
 
 TEST(Quadrature, SmoothAndPeakedIntegrands) {
