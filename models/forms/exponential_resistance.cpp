@@ -33,10 +33,13 @@ double erfcx(double x) {
   return sum / (x * std::sqrt(std::numbers::pi));
 }
 
-// eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0..terms, each to a relative few ulps: eps_0
-// directly, the upward recurrence eps_n = (n eps_{n-1} - e^{-x}) / x for n <= x (errors shrink
-// by n/x), Miller's downward recurrence eps_{n-1} = (x eps_n + e^{-x}) / n for n > x, started
-// 12 (x < 1) or 50 orders higher from a guess, whose error shrinks by x/n per step below 1e-16.
+// eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0..terms, each to a relative few ulps, from
+// eps_0(x) and e^{-x} (which the caller has: Decay): the upward recurrence
+// eps_n = (n eps_{n-1} - e^{-x}) / x for n <= x (errors shrink by n/x), Miller's downward
+// recurrence eps_{n-1} = (x eps_n + e^{-x}) / n for n > x, started from a guess just far
+// enough up: its error shrinks by x/m at each step down from m, so the start is the first order
+// whose product of those factors down to `terms` is below 1e-17 (4–6 orders up below
+// x = 0.005, 13–17 at x = 1, at most 50).
 constexpr int max_terms = 16;
 constexpr int miller_start = max_terms + 50;
 consteval std::array<double, miller_start + 1> reciprocals() {
@@ -46,13 +49,15 @@ consteval std::array<double, miller_start + 1> reciprocals() {
 }
 constexpr auto inverse = reciprocals();
 
-void kernel_moments(double x, int terms, std::array<double, max_terms + 1>& eps) {
-  const double e = std::exp(-x);
-  eps[0] = x > 0.0 ? -std::expm1(-x) / x : 1.0;
+void kernel_moments(double x, double eps0, double e, int terms,
+                    std::array<double, max_terms + 1>& eps) {
+  eps[0] = eps0;
   int n = 1;
   for (; n <= terms && n <= x; ++n) eps[std::size_t(n)] = (n * eps[std::size_t(n - 1)] - e) / x;
   if (n > terms) return;
-  const int start = terms + (x < 1.0 ? 12 : 50);
+  int start = terms;
+  for (double shrink = 1.0; shrink > 1e-17 && start < terms + 50;)
+    shrink *= x * inverse[std::size_t(++start)];
   double next = e / (start + 1);  // guess for eps_start
   for (int m = start; m > n; --m) {
     next = (x * next + e) * inverse[std::size_t(m)];  // eps_{m-1}
@@ -67,11 +72,11 @@ void kernel_moments(double x, int terms, std::array<double, max_terms + 1>& eps)
 //   ∫_0^L e^{-a r} f(z1 - r) dr = L [f(z1) eps_0(aL) - f_inf e^{-y1²} Σ_{n>=1} H_n(y1) q^n
 //   eps_n(aL) / n!],  q = L/λ <= 0.1 (L <= z1),
 // truncated where (2 max(y, 3) q)^n / n! < 1e-16 (16 terms at q = 0.1).
-double thin_decayed_integral(double f_inf, double lambda, double a, double z0, double z1) {
+double thin_decayed_integral(double f_inf, double lambda, double a, double z0, double z1, Decay k) {
   const double length = z1 - z0, y = z1 / lambda, q = length / lambda;
   const int terms = q <= 1e-6 ? 3 : q <= 1e-3 ? 6 : q <= 0.03 ? 11 : max_terms;
   std::array<double, max_terms + 1> eps;
-  kernel_moments(a * length, terms, eps);
+  kernel_moments(a * length, k.length / length, k.factor, terms, eps);
   double h_prev = 1.0, h = 2.0 * y;  // H_0, H_1
   double weight = q;                 // q^n / n!
   double sum = 0.0;
@@ -82,8 +87,9 @@ double thin_decayed_integral(double f_inf, double lambda, double a, double z0, d
     h = h_next;
     weight *= q * inverse[std::size_t(n + 1)];
   }
-  const double f1 = -f_inf * std::expm1(-y * y);
-  return length * (f1 * eps[0] - f_inf * std::exp(-y * y) * sum);
+  const double em1 = std::expm1(-y * y);  // e^{-y²} = 1 + em1 to an ulp while y² < 1/2
+  const double e = y * y < 0.5 ? 1.0 + em1 : std::exp(-y * y);
+  return length * (-f_inf * em1 * eps[0] - f_inf * e * sum);
 }
 
 // The depth-space solver evaluates the integral many times with one end fixed (u(z) forward
@@ -143,7 +149,7 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   const double lam = lambda(), length = z1 - z0;
   const double y1_sq = (z1 / lam) * (z1 / lam);
   if (length * std::min(y1_sq, 1.0) <= 1e-3 * lam)
-    return thin_decayed_integral(f_inf(), lam, a, z0, z1);
+    return thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
   const double c = 0.5 * a * lam;
   const double y0 = z0 / lam, y1 = z1 / lam;
   const double x0 = y0 - c, x1 = y1 - c;
