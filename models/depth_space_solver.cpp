@@ -48,6 +48,15 @@ class RegionProfile {
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
   }
+  // A depth the stop cannot come before: with f at its supremum F everywhere, u_F <= u (they
+  // start alike and u_F' - u' = 2 (f - F) / m - a (u_F - u)), and u_F has the closed-form root
+  // begin + log1p(a u_begin / (2F/m - 2g)) / a. The region's start where F <= m g or F = inf.
+  double stop_lower_bound() const {
+    const double net = two_over_m_ * f_.limit_force() - two_g_;  // 2F/m - 2g
+    if (!(net > 0.0) || !std::isfinite(net)) return r_.begin;
+    const double x = r_.a * r_.u_begin / net;
+    return r_.begin + (x > 0.0 ? std::log1p(x) / r_.a : r_.u_begin / net);
+  }
   const Region& region() const { return r_; }
   std::string describe() const {
     return "h region from z = " + std::to_string(r_.begin) + " m, 2h/m = " + std::to_string(r_.a) +
@@ -68,6 +77,20 @@ class RegionProfile {
 double find_stop_depth(const RegionProfile& p, double lo, double hi, long& iterations) {
   constexpr double eps = std::numeric_limits<double>::epsilon();
   double x = lo, ux = p.u(lo);
+  // Start from the stop's lower bound when it is inside: Newton from the region's start spends
+  // most of its steps crossing the e^{-az} decay a step of ~1/a at a time.
+  if (const double bound = p.stop_lower_bound(); bound > lo && bound < hi) {
+    ++iterations;
+    const double ub = p.u(bound);
+    if (ub > 0.0) {
+      x = bound;
+      ux = ub;
+    } else if (ub < 0.0) {
+      hi = bound;  // only by rounding: u >= u_F > 0 before the bound
+    } else {
+      return bound;
+    }
+  }
   // First forward step: a twentieth of the free-fall distance that doubles u (v^2 / 2g).
   double step = std::max((hi - lo) * 0x1p-30, std::min(0.25 * (hi - lo), 0.05 * ux / p.gravity()));
   // Bracketing phase: Newton from the left while it makes progress (it cannot overshoot where u
