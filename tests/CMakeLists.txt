@@ -86,6 +86,10 @@ set_tests_properties(ReproducePaperSmallScale PROPERTIES LABELS tools TIMEOUT 90
 add_test(NAME ReproducePaperHoldoutKnownModel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/holdout_test.sh)
 set_tests_properties(ReproducePaperHoldoutKnownModel PROPERTIES LABELS tools TIMEOUT 300)
 
+# The floor rule that keeps floor-limited impacts out of the paper fits (under a second).
+add_test(NAME FloorClearance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/floor_clearance_test.py)
+set_tests_properties(FloorClearance PROPERTIES LABELS tools TIMEOUT 60)
+
 add_executable(reference_data_test tools/reference_data_test.cpp)
 target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)
 target_compile_definitions(reference_data_test PRIVATE GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
