@@ -328,6 +328,7 @@ void estimate_uncertainties(
   const auto& specs = fit.family.parameters();
   const std::size_t p = specs.size();
   fit.parameters.clear();
+  fit.covariance.clear();
   for (std::size_t i = 0; i < p; ++i) {
     ParameterEstimate e;
     e.spec = specs[i];
@@ -409,6 +410,20 @@ void estimate_uncertainties(
                                    : "its uncertainty exceeds its value"));
     }
   }
+  // The whole covariance, V diag(s² / σ_k²) Vᵀ over the resolved directions, when every
+  // parameter has a finite variance (a null direction would make it meaningless).
+  bool complete = true;
+  for (const auto& e : fit.parameters) complete = complete && std::isfinite(e.sigma);
+  if (!complete) return;
+  fit.covariance.assign(p * p, 0.0);
+  for (std::size_t i = 0; i < p; ++i)
+    for (std::size_t j = 0; j < p; ++j) {
+      double c = 0.0;
+      for (Eigen::Index k = 0; k < sv.size(); ++k)
+        if (sv[k] > tol && sv[k] > 0.0)
+          c += V(Eigen::Index(i), k) * V(Eigen::Index(j), k) / (sv[k] * sv[k]);
+      fit.covariance[i * p + j] = s2 * c;
+    }
 }
 
 void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, CandidateFit& fit) {

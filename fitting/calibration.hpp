@@ -75,7 +75,11 @@ struct CandidateFit {
   std::size_t residuals = 0;  // their number
   double aic = 0.0, bic = 0.0;
   double sigma_inflation = 1.0;  // factor on every σ for correlated residuals (1: white)
-  int evaluations = 0;           // objective evaluations, both stages
+  // The parameters' covariance, p × p row-major in θ's order (SI units), of which the σ are the
+  // square roots of the diagonal: s² (JᵀJ)⁻¹ widened as the σ are. Empty when a parameter is
+  // not identifiable (it has no finite variance) or the Jacobian could not be formed.
+  std::vector<double> covariance;
+  int evaluations = 0;  // objective evaluations, both stages
   double seconds = 0.0;
   std::string global_status, local_status;
   std::vector<std::string> warnings;

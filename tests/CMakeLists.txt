@@ -36,6 +36,11 @@ target_compile_definitions(tools_test PRIVATE
 add_dependencies(tools_test predict_depth)
 gtest_discover_tests(tools_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TIMEOUT 300)
 
+# predict_depth --uncertainty: propagation against sampling, fits against their truth (~10 s).
+add_executable(uncertainty_test tools/uncertainty_test.cpp)
+target_link_libraries(uncertainty_test PRIVATE gi_predict gi::fitting gi_warnings GTest::gtest_main)
+gtest_discover_tests(uncertainty_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
+
 add_executable(fitting_test fitting/calibration_test.cpp fitting/stress_test.cpp fitting/trace_test.cpp)
 target_link_libraries(fitting_test PRIVATE gi::fitting gi_warnings GTest::gtest_main)
 gtest_discover_tests(fitting_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)

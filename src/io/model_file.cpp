@@ -130,7 +130,74 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
   return model;
 }
 
-models::PonceletModel read_model_file(const std::filesystem::path& path) {
+std::optional<ParameterCovariance> parse_covariance(const json& document,
+                                                    const models::PonceletModel& model,
+                                                    const std::string& source) {
+  if (!document.is_object() || !document.contains("covariance")) return std::nullopt;
+  const json& c = require_object(document, "covariance", "", source);
+  reject_unknown_keys(c, {"note", "parameters", "matrix"}, "covariance.", source);
+  if (!c.contains("parameters") || !c.at("parameters").is_array() || c.at("parameters").empty())
+    throw InputError(source, "covariance.parameters",
+                     c.contains("parameters") ? shown(c.at("parameters")) : "",
+                     "expected a non-empty list of parameter names such as \"h.h1\"");
+  ParameterCovariance out;
+  std::set<std::string> seen;
+  for (const json& name : c.at("parameters")) {
+    const std::string key = "covariance.parameters";
+    if (!name.is_string())
+      throw InputError(source, key, shown(name), "expected a name such as \"h.h1\"");
+    const std::string n = name.get<std::string>();
+    const models::ParametricForm* form =
+        n.rfind("h.", 0) == 0   ? static_cast<const models::ParametricForm*>(model.h.get())
+        : n.rfind("f.", 0) == 0 ? model.f.get()
+                                : nullptr;
+    bool known = false;
+    if (form)
+      for (const auto& spec : form->parameter_specs()) known = known || spec.name == n.substr(2);
+    if (!known)
+      throw InputError(source, key, shown(name),
+                       "not a parameter of this model (\"h.\" or \"f.\" and a key of its form)");
+    if (!seen.insert(n).second) throw InputError(source, key, shown(name), "listed twice");
+    out.names.push_back(n);
+  }
+  const std::size_t p = out.names.size();
+  const std::string key = "covariance.matrix";
+  if (!c.contains("matrix") || !c.at("matrix").is_array() || c.at("matrix").size() != p)
+    throw InputError(source, key, c.contains("matrix") ? shown(c.at("matrix")) : "",
+                     "expected " + std::to_string(p) + " rows of " + std::to_string(p) +
+                         " numbers, one per parameter");
+  for (std::size_t i = 0; i < p; ++i) {
+    const json& row = c.at("matrix").at(i);
+    const std::string row_key = key + "[" + std::to_string(i) + "]";
+    if (!row.is_array() || row.size() != p)
+      throw InputError(source, row_key, shown(row), "expected " + std::to_string(p) + " numbers");
+    for (std::size_t j = 0; j < p; ++j) {
+      if (!row.at(j).is_number() || !std::isfinite(row.at(j).get<double>()))
+        throw InputError(source, row_key + "[" + std::to_string(j) + "]", shown(row.at(j)),
+                         "expected a finite number");
+      out.matrix.push_back(row.at(j).get<double>());
+    }
+  }
+  for (std::size_t i = 0; i < p; ++i) {
+    const double cii = out.matrix[i * p + i];
+    if (cii < 0.0)
+      throw InputError(source, key + "[" + std::to_string(i) + "][" + std::to_string(i) + "]",
+                       shown(c.at("matrix").at(i).at(i)), "a variance must be >= 0");
+    for (std::size_t j = 0; j < i; ++j) {
+      const double a = out.matrix[i * p + j], b = out.matrix[j * p + i];
+      const double scale = std::sqrt(cii * out.matrix[j * p + j]);
+      if (std::abs(a - b) > 1e-9 * scale + 1e-300 || std::abs(a) > (1.0 + 1e-9) * scale)
+        throw InputError(source, key + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                         shown(c.at("matrix").at(i).at(j)),
+                         "must equal its mirror [" + std::to_string(j) + "][" + std::to_string(i) +
+                             "] and be at most the product of the two sigmas (a covariance)");
+    }
+  }
+  return out;
+}
+
+namespace {
+json parse_file(const std::filesystem::path& path) {
   const std::string source = path.string();
   std::ifstream in(path);
   if (!in) throw InputError(source, "", "", "cannot open the file (does it exist?)");
@@ -144,7 +211,19 @@ models::PonceletModel read_model_file(const std::filesystem::path& path) {
     throw InputError(source, "", "",
                      "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
-  return parse_model(document, source);
+  return document;
+}
+}  // namespace
+
+models::PonceletModel read_model_file(const std::filesystem::path& path) {
+  return parse_model(parse_file(path), path.string());
+}
+
+ModelDocument read_model_document(const std::filesystem::path& path) {
+  const json document = parse_file(path);
+  ModelDocument out{parse_model(document, path.string()), std::nullopt};
+  out.covariance = parse_covariance(document, out.model, path.string());
+  return out;
 }
 
 json model_to_json(const models::PonceletModel& model) {

@@ -10,8 +10,11 @@
 
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "models/parameter_covariance.hpp"
 #include "models/poncelet_model.hpp"
 
 namespace gi::io {
@@ -19,6 +22,23 @@ namespace gi::io {
 // Throws InputError (bad content) naming `source`; reads {"model": {...}} or a bare model.
 models::PonceletModel parse_model(const nlohmann::json& document, const std::string& source);
 models::PonceletModel read_model_file(const std::filesystem::path& path);
+
+// The covariance of a model's fitted parameters, as poncelet_fit writes it beside "model":
+//   "covariance": {"parameters": ["h.h1", "f.k", ...], "matrix": [[...], ...]}  (SI units)
+using models::ParameterCovariance;
+
+// The document's "covariance" checked against `model` (known names, a square, finite,
+// symmetric matrix with a non-negative diagonal); nullopt when the key is absent. Throws
+// InputError naming `source` and the key path.
+std::optional<ParameterCovariance> parse_covariance(const nlohmann::json& document,
+                                                    const models::PonceletModel& model,
+                                                    const std::string& source);
+
+struct ModelDocument {
+  models::PonceletModel model;
+  std::optional<ParameterCovariance> covariance;
+};
+ModelDocument read_model_document(const std::filesystem::path& path);
 
 // {"mass": ..., "g": ..., "h": {...}, "f": {...}}: the value of the "model" key.
 nlohmann::json model_to_json(const models::PonceletModel& model);

@@ -92,6 +92,27 @@ void print_sweep(std::ostream& out, const std::vector<fitting::CandidateFit>& pe
   }
 }
 
+namespace {
+nlohmann::ordered_json covariance_json(const fitting::CandidateFit& fit) {
+  const std::size_t p = fit.parameters.size();
+  if (fit.covariance.size() != p * p || p == 0) return nullptr;
+  nlohmann::ordered_json names = nlohmann::ordered_json::array(),
+                         rows = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < p; ++i) {
+    names.push_back(fit.parameters[i].spec.name);
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (std::size_t j = 0; j < p; ++j) row.push_back(fit.covariance[i * p + j]);
+    rows.push_back(std::move(row));
+  }
+  return {{"note",
+           "covariance of the fitted parameters (SI units; its diagonal is sigma squared, "
+           "widened like sigma for correlated residuals): predict_depth --uncertainty "
+           "propagates it"},
+          {"parameters", names},
+          {"matrix", rows}};
+}
+}  // namespace
+
 nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
                                       const std::vector<fitting::Trace>& traces) {
   nlohmann::ordered_json c;
@@ -104,6 +125,7 @@ nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
                            {"unit", p.spec.unit},    {"identifiable", p.identifiable},
                            {"at_bound", p.at_bound}, {"bounds", {p.spec.lower, p.spec.upper}}};
   c["parameters"] = params;
+  if (auto cov = covariance_json(fit); !cov.is_null()) c["covariance"] = std::move(cov);
   c["rss"] = fit.rss;
   c["residuals"] = fit.residuals;
   c["aic"] = fit.aic;
@@ -140,6 +162,7 @@ nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fi
       "Calibrated by poncelet_fit: the best candidate by BIC is 'model'; the others are "
       "under 'candidates'.";
   doc["model"] = io::model_to_json(best.model(traces.front()));
+  if (auto cov = covariance_json(best); !cov.is_null()) doc["covariance"] = std::move(cov);
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const auto& t : traces)
     inputs.push_back({{"file", t.source},

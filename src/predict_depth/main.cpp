@@ -53,10 +53,16 @@ struct Arguments {
   double z_max = 10.0, t_max = 100.0;
   std::optional<double> mu, rho_p, rho_g, diameter;
   int precision = 10;
+  bool uncertainty = false;
 };
 
 int run(const Arguments& a) {
-  const auto model = gi::io::read_model_file(a.model_path);
+  auto document = gi::io::read_model_document(a.model_path);
+  const auto& model = document.model;
+  if (a.uncertainty && !document.covariance)
+    throw InputError(a.model_path, "covariance", "",
+                     "missing; --uncertainty needs the fit's parameter covariance, which "
+                     "poncelet_fit writes beside \"model\" when every parameter is identifiable");
 
   std::vector<double> speeds = a.speeds;
   for (const auto& r : a.ranges)
@@ -91,6 +97,8 @@ int run(const Arguments& a) {
     options.uehara = gi::models::UeharaMaterial{*a.mu, *a.rho_p, *a.rho_g, *a.diameter};
     for (const auto& e : options.uehara->validate()) throw InputError("option --" + e);
   }
+
+  if (a.uncertainty) options.covariance = std::move(document.covariance);
 
   const auto rows = gi::predict::predict(model, speeds, options);
 
@@ -185,6 +193,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples", a.samples, "samples in --trajectory, up to 1.05 t_stop")
       ->check(CLI::Range(2, 10000000))
       ->capture_default_str();
+  app.add_flag("--uncertainty", a.uncertainty,
+               "add depth_sigma and t_stop_sigma: the fit's parameter covariance (from the model "
+               "file) propagated linearly; the fit's statistical error, not the model form's");
   auto* uehara = app.add_option_group("Uehara's law", "all four add the column uehara_depth");
   uehara->add_option("--mu", a.mu, "grain friction coefficient");
   uehara->add_option("--rho-p", a.rho_p, "projectile density, kg/m^3");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -11,6 +13,58 @@
 
 namespace gi::predict {
 
+namespace {
+// The form that holds a covariance name's parameter ("h.h1": the h form).
+const models::ParametricForm& form_of(const models::PonceletModel& model, const std::string& name) {
+  if (name.rfind("h.", 0) == 0) return *model.h;
+  if (name.rfind("f.", 0) == 0) return *model.f;
+  throw std::invalid_argument("covariance: " + name + " is not an h. or f. parameter");
+}
+void set_named(models::PonceletModel& model, const std::string& name, double value) {
+  (name.rfind("h.", 0) == 0 ? static_cast<models::ParametricForm&>(*model.h)
+                            : static_cast<models::ParametricForm&>(*model.f))
+      .set_parameter(name.substr(2), value);
+}
+}  // namespace
+
+std::optional<Spread> propagate(const models::PonceletModel& model,
+                                const models::ParameterCovariance& covariance, double v0,
+                                const models::ImpactResult& base, const Solve& solve) {
+  if (!base.stopped()) return std::nullopt;
+  const std::size_t p = covariance.names.size();
+  std::vector<double> g_depth(p, 0.0), g_time(p, 0.0);
+  for (std::size_t i = 0; i < p; ++i) {
+    const double sigma = std::sqrt(covariance.at(i, i));
+    if (!(sigma > 0.0)) continue;  // exact: no contribution
+    const std::string& name = covariance.names[i];
+    const double value = form_of(model, name).parameter(name.substr(2));
+    const double step = 1e-3 * sigma;
+    auto shifted = [&](double by) -> std::optional<models::ImpactResult> {
+      models::PonceletModel m = model;
+      set_named(m, name, value + by);
+      if (!m.validate().empty()) return std::nullopt;  // outside the parameter's range
+      auto r = solve(m, v0);
+      if (!r.stopped()) return std::nullopt;
+      return r;
+    };
+    auto up = shifted(step), down = shifted(-step);
+    double width = 2.0 * step;
+    if (!up && !down) return std::nullopt;
+    if (!up) up = base, width = step;  // one-sided at the range's limit
+    if (!down) down = base, width = step;
+    g_depth[i] = (up->depth - down->depth) / width;
+    g_time[i] = (up->time - down->time) / width;
+  }
+  double var_depth = 0.0, var_time = 0.0;
+  for (std::size_t i = 0; i < p; ++i)
+    for (std::size_t j = 0; j < p; ++j) {
+      var_depth += g_depth[i] * covariance.at(i, j) * g_depth[j];
+      var_time += g_time[i] * covariance.at(i, j) * g_time[j];
+    }
+  // A covariance is positive semi-definite; rounding may leave a tiny negative sum.
+  return Spread{std::sqrt(std::max(0.0, var_depth)), std::sqrt(std::max(0.0, var_time))};
+}
+
 std::vector<Prediction> predict(const models::PonceletModel& model, std::span<const double> speeds,
                                 const PredictOptions& options) {
   std::vector<Prediction> rows;
@@ -18,21 +72,28 @@ std::vector<Prediction> predict(const models::PonceletModel& model, std::span<co
   const models::DepthSpaceSolver exact;
   std::optional<models::CvodeIntegrator> cvode;
   if (options.method == Method::cvode) cvode.emplace(options.cvode);
+  std::string note;
+  // One impact: the exact path, or CVODE where it gives up (and always with --method cvode).
+  auto solve = [&](const models::PonceletModel& m, double v0) {
+    if (options.method == Method::exact) {
+      try {
+        return exact.solve(m, v0, options.limits);
+      } catch (const std::runtime_error& e) {  // the exact path gave up: integrate in time
+        if (!cvode) cvode.emplace(options.cvode);
+        note = std::string(e.what()) + "; this row from CVODE";
+      }
+    }
+    return cvode->integrate(m, v0, options.limits);
+  };
   for (double v0 : speeds) {
     Prediction row;
     row.v0 = v0;
-    if (options.method == Method::exact) {
-      try {
-        row.result = exact.solve(model, v0, options.limits);
-      } catch (const std::runtime_error& e) {  // the exact path gave up: integrate in time
-        if (!cvode) cvode.emplace(options.cvode);
-        row.result = cvode->integrate(model, v0, options.limits);
-        row.note = std::string(e.what()) + "; this row from CVODE";
-      }
-    } else {
-      row.result = cvode->integrate(model, v0, options.limits);
-    }
+    note.clear();
+    row.result = solve(model, v0);
+    row.note = note;
     if (options.uehara) row.uehara_depth = models::uehara_depth(*options.uehara, v0, model.gravity);
+    if (options.covariance)
+      row.spread = propagate(model, *options.covariance, v0, row.result, solve);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -52,9 +113,12 @@ void write_csv(std::ostream& out, const models::PonceletModel& model,
                std::span<const Prediction> rows, int precision) {
   const bool switches = has_switch(model);
   const bool uehara = !rows.empty() && rows.front().uehara_depth.has_value();
+  bool spread = false;
+  for (const auto& row : rows) spread = spread || row.spread.has_value();
   std::string buffer = "v0,depth,t_stop,end";
   if (switches) buffer += ",t_switch,v_switch";
   if (uehara) buffer += ",uehara_depth";
+  if (spread) buffer += ",depth_sigma,t_stop_sigma";
   buffer += '\n';
   for (const auto& row : rows) {
     append_number(buffer, row.v0, precision);
@@ -76,6 +140,12 @@ void write_csv(std::ostream& out, const models::PonceletModel& model,
       buffer += ',';
       append_number(buffer, *row.uehara_depth, precision);
     }
+    if (spread) {  // empty where the impact did not stop
+      buffer += ',';
+      if (row.spread) append_number(buffer, row.spread->depth, precision);
+      buffer += ',';
+      if (row.spread) append_number(buffer, row.spread->time, precision);
+    }
     buffer += '\n';
     if (buffer.size() > (1 << 16)) {
       out << buffer;
@@ -91,8 +161,9 @@ void write_json(std::ostream& out, const models::PonceletModel& model,
   const bool switches = has_switch(model);
   json doc;
   doc["model"] = model.describe();
-  doc["units"] = {{"v0", "m/s"},     {"depth", "m"},      {"t_stop", "s"},
-                  {"t_switch", "s"}, {"v_switch", "m/s"}, {"uehara_depth", "m"}};
+  doc["units"] = {{"v0", "m/s"},        {"depth", "m"},       {"t_stop", "s"},
+                  {"t_switch", "s"},    {"v_switch", "m/s"},  {"uehara_depth", "m"},
+                  {"depth_sigma", "m"}, {"t_stop_sigma", "s"}};
   json list = json::array();
   for (const auto& row : rows) {
     json r = {{"v0", row.v0},
@@ -104,6 +175,10 @@ void write_json(std::ostream& out, const models::PonceletModel& model,
       r["v_switch"] = row.result.switch_speeds.empty() ? json() : json(row.result.switch_speeds[0]);
     }
     if (row.uehara_depth) r["uehara_depth"] = *row.uehara_depth;
+    if (row.spread) {
+      r["depth_sigma"] = row.spread->depth;
+      r["t_stop_sigma"] = row.spread->time;
+    }
     list.push_back(std::move(r));
   }
   doc["rows"] = std::move(list);

@@ -2,6 +2,7 @@
 // The core of predict_depth: a calibrated model queried at many impact speeds, and the
 // table it prints. Pure apart from the output stream.
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <span>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "models/cvode_integrator.hpp"
+#include "models/parameter_covariance.hpp"
 #include "models/poncelet_model.hpp"
 #include "models/uehara_law.hpp"
 
@@ -21,19 +23,39 @@ struct PredictOptions {
   models::CvodeOptions cvode;
   models::SolveLimits limits;
   std::optional<models::UeharaMaterial> uehara;  // adds Uehara's depth as a column
+  // The fit's parameter covariance: adds the 1-σ spread of depth and t_stop (propagated).
+  std::optional<models::ParameterCovariance> covariance;
+};
+
+// How depth and t_stop spread with the fitted parameters: σ² = gᵀ C g, the gradient g by
+// central differences of the solver (one-sided at a parameter's range limit), each step a
+// thousandth of the parameter's σ. Linear propagation: valid while the σ are small enough for
+// depth and t_stop to be linear over ±σ; the σ measure the fit's statistical uncertainty, not
+// the error of the model's form.
+struct Spread {
+  double depth = 0.0, time = 0.0;  // 1-σ, m and s
 };
 
 struct Prediction {
   double v0 = 0.0;
   models::ImpactResult result;
   std::optional<double> uehara_depth;
-  std::string note;  // set when the exact path failed and CVODE answered instead
+  std::string note;              // set when the exact path failed and CVODE answered instead
+  std::optional<Spread> spread;  // with a covariance, when the impact stopped
 };
 
 std::vector<Prediction> predict(const models::PonceletModel& model, std::span<const double> speeds,
                                 const PredictOptions& options);
 
-// CSV with a header line: v0,depth,t_stop,end[,t_switch,v_switch][,uehara_depth] (SI units).
+// The spread for one speed; `solve` answers one impact of a model. nullopt when a perturbed
+// model does not stop where the base one does (the linearisation then means nothing).
+using Solve = std::function<models::ImpactResult(const models::PonceletModel&, double)>;
+std::optional<Spread> propagate(const models::PonceletModel& model,
+                                const models::ParameterCovariance& covariance, double v0,
+                                const models::ImpactResult& base, const Solve& solve);
+
+// CSV with a header line: v0,depth,t_stop,end[,t_switch,v_switch][,uehara_depth]
+// [,depth_sigma,t_stop_sigma] (SI units).
 // t_switch and v_switch are empty where the switch depth was not reached.
 void write_csv(std::ostream& out, const models::PonceletModel& model,
                std::span<const Prediction> rows, int precision);

@@ -51,5 +51,51 @@ TEST(ModelFile, ErrorsNameSourceKeyAndValue) {
                InputError);
 }
 
+// The fit's covariance beside the model: read when present, every defect named.
+TEST(ModelFile, CovarianceIsReadAndCheckedAgainstTheModel) {
+  const auto model = parse_model(json::parse(R"({"mass": 0.05, "h": {"form": "constant", "h": 1},
+                                                "f": {"form": "linear", "k": 60}})"),
+                                 "m");
+  auto doc = [](const char* covariance) {
+    return json::parse(std::string(R"({"model": {}, "covariance": )") + covariance + "}");
+  };
+  EXPECT_FALSE(parse_covariance(json::parse(R"({"model": {}})"), model, "m").has_value());
+  const auto c = parse_covariance(
+      doc(R"({"parameters": ["h.h", "f.k"], "matrix": [[1e-4, -2e-3], [-2e-3, 0.25]],
+                               "note": "x"})"),
+      model, "m.json");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->names, (std::vector<std::string>{"h.h", "f.k"}));
+  EXPECT_DOUBLE_EQ(c->at(0, 1), -2e-3);
+  EXPECT_DOUBLE_EQ(c->at(1, 1), 0.25);
+  auto message = [&](const char* covariance) -> std::string {
+    try {
+      parse_covariance(doc(covariance), model, "m.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(message(R"({"parameters": ["h.h1"], "matrix": [[1]]})"),
+            "m.json: covariance.parameters = \"h.h1\": not a parameter of this model (\"h.\" or "
+            "\"f.\" and a key of its form)");
+  EXPECT_EQ(message(R"({"parameters": ["f.k", "f.k"], "matrix": [[1, 0], [0, 1]]})"),
+            "m.json: covariance.parameters = \"f.k\": listed twice");
+  EXPECT_EQ(message(R"({"parameters": ["h.h", "f.k"], "matrix": [[1, 0]]})"),
+            "m.json: covariance.matrix = [[1,0]]: expected 2 rows of 2 numbers, one per parameter");
+  EXPECT_EQ(message(R"({"parameters": ["h.h", "f.k"], "matrix": [[1, 0.5], [0.4, 1]]})"),
+            "m.json: covariance.matrix[1][0] = 0.4: must equal its mirror [0][1] and be at most "
+            "the product of the two sigmas (a covariance)");
+  EXPECT_EQ(message(R"({"parameters": ["h.h", "f.k"], "matrix": [[1, 3], [3, 1]]})"),
+            "m.json: covariance.matrix[1][0] = 3: must equal its mirror [0][1] and be at most the "
+            "product of the two sigmas (a covariance)");
+  EXPECT_EQ(message(R"({"parameters": ["h.h"], "matrix": [[-1]]})"),
+            "m.json: covariance.matrix[0][0] = -1: a variance must be >= 0");
+  EXPECT_EQ(message(R"({"parameters": ["h.h"], "matrix": [["x"]]})"),
+            "m.json: covariance.matrix[0][0] = \"x\": expected a finite number");
+  EXPECT_EQ(message(R"({"parameters": ["h.h"], "matrix": [[1]], "extra": 2})"),
+            "m.json: covariance.extra = 2: unknown key; expected one of: matrix, note, parameters");
+}
+
 }  // namespace
 }  // namespace gi::io

@@ -188,5 +188,47 @@ TEST(PredictDepth, FailedOutputLeavesNoFile) {
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
+// --uncertainty: the columns come from the file's covariance; a file without one is refused
+// with a message that says where the covariance comes from.
+TEST(PredictDepth, UncertaintyColumnsFromTheFilesCovariance) {
+  const auto refused =
+      run_tool(quoted(tool) + " " + quoted(data / "models" / "example-two-regime.json") +
+               " --v0 3 --uncertainty");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("covariance: missing; --uncertainty needs the fit's parameter "
+                             "covariance"),
+            std::string::npos)
+      << refused.err;
+  // k alone uncertain: σ_d = |∂d/∂k| σ_k, here against a difference quotient of two runs.
+  const auto dir = std::filesystem::temp_directory_path();
+  auto write = [&](const std::string& name, double k, const char* covariance) {
+    std::ofstream(dir / name) << R"({"model": {"mass": 0.0509, "h": {"form": "constant", "h": 0.6},
+                                   "f": {"form": "linear", "k": )"
+                              << k << "}}" << covariance << "}";
+    return dir / name;
+  };
+  const auto with =
+      write("gi_cov.json", 60.0, R"(, "covariance": {"parameters": ["f.k"], "matrix": [[4.0]]})");
+  const auto r =
+      run_tool(quoted(tool) + " " + quoted(with) + " --v0 2,5 --uncertainty --precision 12");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0][4], "depth_sigma");
+  EXPECT_EQ(rows[0][5], "t_stop_sigma");
+  const auto lo = run_tool(quoted(tool) + " " + quoted(write("gi_lo.json", 59.99, "")) +
+                           " --v0 2,5 --precision 15");
+  const auto hi = run_tool(quoted(tool) + " " + quoted(write("gi_hi.json", 60.01, "")) +
+                           " --v0 2,5 --precision 15");
+  const auto rl = parse_csv(lo.out), rh = parse_csv(hi.out);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const double slope = (std::stod(rh[i][1]) - std::stod(rl[i][1])) / 0.02;
+    EXPECT_NEAR(std::stod(rows[i][4]), std::abs(slope) * 2.0, 1e-4 * std::abs(slope) * 2.0);
+    EXPECT_GT(std::stod(rows[i][5]), 0.0);
+  }
+  for (const char* f : {"gi_cov.json", "gi_lo.json", "gi_hi.json"})
+    std::filesystem::remove(dir / f);
+}
+
 }  // namespace
 }  // namespace gi::testing
