@@ -603,10 +603,14 @@ CandidateFit trajectory_fit(const std::vector<Trace>& traces, ModelFamily family
     x0 = fit.family.to_unit(theta);
   } else if (options.start_from_force) {
     // Without a measured F, the force the trajectory implies, m (g - dv/dt) by central
-    // differences, is good enough for a starting point (the polish fits z and v themselves).
+    // differences, is good enough for a starting point (the polish fits z and v themselves),
+    // once each trace is averaged into ~60 blocks: differentiated twice, 0.2 mm of noise on
+    // z(t) sampled every 0.2 ms is 10^4 m/s² of noise on the acceleration, and 2 of 16 such
+    // fits started there ended in a local minimum (tests/tools/uncertainty_test.cpp).
     std::vector<Trace> with_force = traces;
     if (!have_force)
       for (auto& t : with_force) {
+        t = block_average(t, std::max<std::size_t>(1, t.size() / 60));
         t.v = speed_or_derivative(t);
         const auto acceleration = time_derivative(t, t.v);
         t.F.resize(t.size());

@@ -116,7 +116,8 @@ TEST(Uncertainty, OneSidedAtARangeLimitAndZeroVariance) {
 // σ, have an RMS near 1: 2 × 16 such ratios put it in [0.6, 1.5] unless σ is off by half or
 // double. A fit that ends in a local minimum says so (its residuals are then far from white:
 // sigma_inflation, the warning on correlated residuals); those are not the σ's fault and are
-// left out, but at most 3 of the 16 may be (2 are at the default budgets).
+// left out, but at most 1 of the 16 may be (none is since the force-route start smooths z
+// before differentiating it twice; 2 were before).
 TEST(Uncertainty, FitsMissTheTruthByAboutTheirSigma) {
   const auto truth = two_regime_linear(1.6, 0.55, 0.012, 60.0);
   fitting::FitOptions options;
@@ -154,7 +155,7 @@ TEST(Uncertainty, FitsMissTheTruthByAboutTheirSigma) {
       ++count;
     }
   }
-  EXPECT_LE(stuck, 3) << "fits that ended in a local minimum";
+  EXPECT_LE(stuck, 1) << "fits that ended in a local minimum";
   ASSERT_GT(count, 0);
   const double rms = std::sqrt(sum_sq / count);
   EXPECT_GT(rms, 0.6);
