@@ -779,11 +779,17 @@ def predictions(out_dir, group, label, summary, lines):
         rows = list(csv.DictReader(fh))
     v = np.array([float(r["v0"]) for r in rows])
     d = np.array([float(r["depth"]) for r in rows])
+    # predict_depth --uncertainty: the fit's covariance propagated (empty where it did not stop)
+    sd = (np.array([float(r["depth_sigma"]) if r.get("depth_sigma") else math.nan for r in rows])
+          if rows and "depth_sigma" in rows[0] else None)
     held_lines = []
     held = [r for r in (holdout_table(out_dir, group, label, summary, held_lines) or [])
             if r["end"] == "stopped"]
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
     ax.plot(v, d * 1e3, "-", label="predict_depth (best model)")
+    if sd is not None:
+        ax.fill_between(v, (d - 2 * sd) * 1e3, (d + 2 * sd) * 1e3, alpha=0.25, lw=0,
+                        label="± 2σ of the fit (its covariance)")
     ax.plot([i["v0"] for i in group], [i["depth"] * 1e3 for i in group], "o", mfc="none",
             label="dem_run")
     if held:
@@ -792,16 +798,28 @@ def predictions(out_dir, group, label, summary, lines):
     ax.set(xlabel="$v_0$ (m/s)", ylabel="depth (mm)", title=label)
     ax.legend(fontsize=8)
     figure = save(fig, out_dir, f"predict-{label}.png")
-    lines += [f"![prediction]({figure})\n", "| v0 (m/s) | model (mm) | DEM (mm) | difference |",
-              "| --- | --- | --- | --- |"]
+    lines += [f"![prediction]({figure})\n",
+              "| v0 (m/s) | model (mm) | DEM (mm) | difference |"
+              + (" σ of the model (mm) | difference / σ |" if sd is not None else ""),
+              "| --- | --- | --- | --- |" + (" --- | --- |" if sd is not None else "")]
     errs = []
     for i in group:
         m = float(np.interp(i["v0"], v, d))
         errs.append(abs(m / i["depth"] - 1))
-        lines.append(f"| {i['v0']:g} | {m * 1e3:.2f} | {i['depth'] * 1e3:.2f} | {m / i['depth'] - 1:+.1%} |")
+        row = f"| {i['v0']:g} | {m * 1e3:.2f} | {i['depth'] * 1e3:.2f} | {m / i['depth'] - 1:+.1%} |"
+        if sd is not None:
+            s_i = float(np.interp(i["v0"], v, sd))
+            row += (f" {s_i * 1e3:.2f} | {(m - i['depth']) / s_i:+.1f} |" if s_i > 0 else " — | — |")
+        lines.append(row)
     summary.setdefault("prediction_error", {})[label] = float(max(errs))
     lines.append("\n(The model is interpolated on its 0.5–20 m/s grid; speeds between and beyond "
                  "the simulated ones are in the figure.)\n")
+    if sd is not None:
+        lines.append("σ is the fit's statistical uncertainty (`predict_depth --uncertainty`: the "
+                     "parameter covariance, widened for the residuals' correlation, propagated "
+                     "to the depth). It does not include the error of the form itself, so a "
+                     "difference of many σ says the form misses the DEM there, not that the fit "
+                     "is unlucky.\n")
     lines += held_lines
 
 
