@@ -50,8 +50,10 @@ std::optional<Spread> propagate(const models::PonceletModel& model,
     auto up = shifted(step), down = shifted(-step);
     double width = 2.0 * step;
     if (!up && !down) return std::nullopt;
-    if (!up) up = base, width = step;  // one-sided at the range's limit
-    if (!down) down = base, width = step;
+    if (!up || !down) {  // one-sided at the range's limit
+      (up ? down : up) = base;
+      width = step;
+    }
     g_depth[i] = (up->depth - down->depth) / width;
     g_time[i] = (up->time - down->time) / width;
   }
