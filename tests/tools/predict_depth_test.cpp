@@ -226,6 +226,14 @@ TEST(PredictDepth, UncertaintyColumnsFromTheFilesCovariance) {
     EXPECT_NEAR(std::stod(rows[i][4]), std::abs(slope) * 2.0, 1e-4 * std::abs(slope) * 2.0);
     EXPECT_GT(std::stod(rows[i][5]), 0.0);
   }
+  // The same numbers in JSON.
+  const auto j =
+      run_tool(quoted(tool) + " " + quoted(with) + " --v0 2,5 --uncertainty --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto at = j.out.find("\"depth_sigma\": ");
+  ASSERT_NE(at, std::string::npos) << j.out;
+  EXPECT_NEAR(std::stod(j.out.substr(at + 15)), std::stod(rows[1][4]),
+              1e-9 * std::stod(rows[1][4]));
   for (const char* f : {"gi_cov.json", "gi_lo.json", "gi_hi.json"})
     std::filesystem::remove(dir / f);
 }
