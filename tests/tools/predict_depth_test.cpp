@@ -230,7 +230,7 @@ TEST(PredictDepth, UncertaintyColumnsFromTheFilesCovariance) {
   const auto j =
       run_tool(quoted(tool) + " " + quoted(with) + " --v0 2,5 --uncertainty --format json");
   ASSERT_EQ(j.status, 0) << j.err;
-  const auto at = j.out.find("\"depth_sigma\": ");
+  const auto at = j.out.find("\"depth_sigma\": ", j.out.find("\"rows\""));  // not the units
   ASSERT_NE(at, std::string::npos) << j.out;
   EXPECT_NEAR(std::stod(j.out.substr(at + 15)), std::stod(rows[1][4]),
               1e-9 * std::stod(rows[1][4]));
