@@ -162,6 +162,21 @@ inline double rule_asc(double mean, double w_centre, double f_centre, const doub
     asc += w[j] * (std::abs(f_minus[j] - mean) + std::abs(f_plus[j] - mean));
   return asc;
 }
+// f at c ∓ r x_j for the n nodes x (positive halves).
+template <class F>
+void sample_pairs(F& f, double c, double r, const double* x, int n, double* minus, double* plus) {
+  for (int j = 0; j < n; ++j) {
+    const double dx = r * x[j];
+    minus[j] = f(c - dx);
+    plus[j] = f(c + dx);
+  }
+}
+// Σ w_j (f(c - r x_j) + f(c + r x_j)).
+inline double pair_sum(const double* w, const double* minus, const double* plus, int n) {
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) sum += w[j] * (minus[j] + plus[j]);
+  return sum;
+}
 
 template <class F>
 Progressive progressive_rule(F&& f, double a, double b, double tol_rel, double tol_abs,
@@ -171,69 +186,45 @@ Progressive progressive_rule(F&& f, double a, double b, double tol_rel, double t
     return error <= std::max(tol_abs, tol_rel * std::abs(value)) || !std::isfinite(value);
   };
   // 21 points: f at c -/+ r x_j and the centre.
-  std::array<double, 10> k_minus, k_plus;
-  for (int j = 0; j < 10; ++j) {
-    const double dx = r * kronrod21_x[std::size_t(j)];
-    k_minus[std::size_t(j)] = f(c - dx);
-    k_plus[std::size_t(j)] = f(c + dx);
-  }
+  std::array<double, 10> km, kp;
+  sample_pairs(f, c, r, kronrod21_x.data(), 10, km.data(), kp.data());
   const double f_centre = f(c);
   double k21 = kronrod21_w[10] * f_centre, g10 = 0.0;
   for (int j = 0; j < 10; ++j) {
-    const double s = k_minus[std::size_t(j)] + k_plus[std::size_t(j)];
+    const double s = km[std::size_t(j)] + kp[std::size_t(j)];
     k21 += kronrod21_w[std::size_t(j)] * s;
     if (j % 2 == 1) g10 += gauss10_w[std::size_t(j / 2)] * s;
   }
   Progressive out{k21 * r, 0.0, 21};
-  out.error = kronrod_error((k21 - g10) * r,
-                            r * rule_asc(0.5 * k21, kronrod21_w[10], f_centre, kronrod21_w.data(),
-                                         k_minus.data(), k_plus.data(), 10));
+  out.error =
+      kronrod_error((k21 - g10) * r, r * rule_asc(0.5 * k21, kronrod21_w[10], f_centre,
+                                                  kronrod21_w.data(), km.data(), kp.data(), 10));
   if (accept(out.value, out.error) || max_points < 43) return out;
 
   // 43 points: 22 more.
   std::array<double, 11> m43, p43;
-  for (int j = 0; j < 11; ++j) {
-    const double dx = r * patterson43_x[std::size_t(j)];
-    m43[std::size_t(j)] = f(c - dx);
-    p43[std::size_t(j)] = f(c + dx);
-  }
-  double s43 = patterson43_w_kronrod[10] * f_centre;
-  for (int j = 0; j < 10; ++j)
-    s43 +=
-        patterson43_w_kronrod[std::size_t(j)] * (k_minus[std::size_t(j)] + k_plus[std::size_t(j)]);
-  for (int j = 0; j < 11; ++j)
-    s43 += patterson43_w_new[std::size_t(j)] * (m43[std::size_t(j)] + p43[std::size_t(j)]);
-  {
-    const double mean = 0.5 * s43;
-    const double asc =
-        rule_asc(mean, patterson43_w_kronrod[10], f_centre, patterson43_w_kronrod.data(),
-                 k_minus.data(), k_plus.data(), 10) +
-        rule_asc(mean, 0.0, 0.0, patterson43_w_new.data(), m43.data(), p43.data(), 11);
-    out = {s43 * r, kronrod_error((s43 - k21) * r, asc * r), 43};
-  }
+  sample_pairs(f, c, r, patterson43_x.data(), 11, m43.data(), p43.data());
+  const auto& w43k = patterson43_w_kronrod;
+  const double s43 = w43k[10] * f_centre + pair_sum(w43k.data(), km.data(), kp.data(), 10) +
+                     pair_sum(patterson43_w_new.data(), m43.data(), p43.data(), 11);
+  const double asc43 =
+      rule_asc(0.5 * s43, w43k[10], f_centre, w43k.data(), km.data(), kp.data(), 10) +
+      rule_asc(0.5 * s43, 0.0, 0.0, patterson43_w_new.data(), m43.data(), p43.data(), 11);
+  out = {s43 * r, kronrod_error((s43 - k21) * r, asc43 * r), 43};
   if (accept(out.value, out.error) || max_points < 87) return out;
 
   // 87 points: 44 more.
   std::array<double, 22> m87, p87;
-  for (int j = 0; j < 22; ++j) {
-    const double dx = r * patterson87_x[std::size_t(j)];
-    m87[std::size_t(j)] = f(c - dx);
-    p87[std::size_t(j)] = f(c + dx);
-  }
-  double s87 = patterson87_w_kronrod[10] * f_centre;
-  for (int j = 0; j < 10; ++j)
-    s87 +=
-        patterson87_w_kronrod[std::size_t(j)] * (k_minus[std::size_t(j)] + k_plus[std::size_t(j)]);
-  for (int j = 0; j < 11; ++j)
-    s87 += patterson87_w_43[std::size_t(j)] * (m43[std::size_t(j)] + p43[std::size_t(j)]);
-  for (int j = 0; j < 22; ++j)
-    s87 += patterson87_w_new[std::size_t(j)] * (m87[std::size_t(j)] + p87[std::size_t(j)]);
-  const double mean = 0.5 * s87;
-  const double asc = rule_asc(mean, patterson87_w_kronrod[10], f_centre,
-                              patterson87_w_kronrod.data(), k_minus.data(), k_plus.data(), 10) +
-                     rule_asc(mean, 0.0, 0.0, patterson87_w_43.data(), m43.data(), p43.data(), 11) +
-                     rule_asc(mean, 0.0, 0.0, patterson87_w_new.data(), m87.data(), p87.data(), 22);
-  return {s87 * r, kronrod_error((s87 - s43) * r, asc * r), 87};
+  sample_pairs(f, c, r, patterson87_x.data(), 22, m87.data(), p87.data());
+  const auto& w87k = patterson87_w_kronrod;
+  const double s87 = w87k[10] * f_centre + pair_sum(w87k.data(), km.data(), kp.data(), 10) +
+                     pair_sum(patterson87_w_43.data(), m43.data(), p43.data(), 11) +
+                     pair_sum(patterson87_w_new.data(), m87.data(), p87.data(), 22);
+  const double asc87 =
+      rule_asc(0.5 * s87, w87k[10], f_centre, w87k.data(), km.data(), kp.data(), 10) +
+      rule_asc(0.5 * s87, 0.0, 0.0, patterson87_w_43.data(), m43.data(), p43.data(), 11) +
+      rule_asc(0.5 * s87, 0.0, 0.0, patterson87_w_new.data(), m87.data(), p87.data(), 22);
+  return {s87 * r, kronrod_error((s87 - s43) * r, asc87 * r), 87};
 }
 
 }  // namespace detail
