@@ -692,9 +692,10 @@ def read_holdout(out_dir, label):
         return forms
     with open(path) as fh:
         for r in csv.DictReader(fh):
+            sigma = r.get("depth_sigma") or ""  # absent in tables of earlier sessions
             forms.setdefault(f"{r['h']} + {r['f']}", []).append(
                 {"v0": float(r["v0"]), "depth": float(r["depth"]), "t_stop": float(r["t_stop"]),
-                 "end": r["end"]})
+                 "end": r["end"], "depth_sigma": float(sigma) if sigma else None})
     return forms
 
 
@@ -747,22 +748,43 @@ def holdout_table(out_dir, group, label, summary, lines):
             mean_t = f"{np.mean(dt):.1%}" if math.isfinite(np.mean(dt)) else "– (none halted)"
             cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {mean_t}"
         lines.append(f"| {k} | {cells} | {'lowest BIC of the joint fit' if k == bic else ''} |")
-    lines += ["", f"The best out-of-sample form, {best}, speed by speed:\n",
+    with_sigma = any(r["depth_sigma"] for r in forms[best])
+    lines += ["", f"The best out-of-sample form, {best}, speed by speed"
+              + (" (σ: the fit's own uncertainty of the predicted depth, `predict_depth "
+                 "--uncertainty`):" if with_sigma else ":") + "\n",
               "| v0 left out (m/s) | predicted depth (mm) | DEM (mm) | difference | predicted t_stop "
-              "(ms) | DEM (ms) | difference |", "| --- | --- | --- | --- | --- | --- | --- |"]
+              "(ms) | DEM (ms) | difference |" + (" σ (mm) | difference / σ |" if with_sigma else ""),
+              "| --- | --- | --- | --- | --- | --- | --- |" + (" --- | --- |" if with_sigma else "")]
+    ratios = []
     for r in sorted(forms[best], key=lambda r: r["v0"]):
         i = dem[r["v0"]]
         if r["end"] != "stopped":
             lines.append(f"| {r['v0']:g} | does not stop ({r['end']}) | {i['depth'] * 1e3:.2f} | – | – "
-                         f"| {stop_time(i) * 1e3:.1f} | – |")
+                         f"| {stop_time(i) * 1e3:.1f} | – |" + (" – | – |" if with_sigma else ""))
             continue
+        sigma_cells = ""
+        if with_sigma:
+            s_r = r["depth_sigma"]
+            if s_r:
+                ratios.append((r["depth"] - i["depth"]) / s_r)
+                sigma_cells = f" {s_r * 1e3:.2f} | {ratios[-1]:+.1f} |"
+            else:
+                sigma_cells = " – | – |"
         halted = i["t_halt"] is not None
         dem_t = f"{i['t_halt'] * 1e3:.1f}" if halted else f"≥ {i['t_stop'] * 1e3:.1f} (t_max)"
         diff_t = f"{r['t_stop'] / i['t_halt'] - 1:+.1%}" if halted else "–"
         lines.append(f"| {r['v0']:g} | {r['depth'] * 1e3:.2f} | {i['depth'] * 1e3:.2f} | "
                      f"{r['depth'] / i['depth'] - 1:+.1%} | {r['t_stop'] * 1e3:.1f} | "
-                     f"{dem_t} | {diff_t} |")
+                     f"{dem_t} | {diff_t} |" + sigma_cells)
     lines.append("")
+    if ratios:
+        rms = math.sqrt(sum(x * x for x in ratios) / len(ratios))
+        lines.append(f"Out of sample the DEM's depths lie {rms:.1f} σ (RMS) from the predictions: "
+                     + ("about what the fit's σ promise (1 for honest σ)." if rms < 2 else
+                        "far more than the fit's σ promise (1 for honest σ), so the spread here is "
+                        "the form's own error and the single-impact scatter, which σ does not "
+                        "cover.") + "\n")
+        summary.setdefault("holdout_sigma_rms", {})[label] = rms
     # JSON has no infinity: a form whose prediction did not stop gets null.
     clean = lambda x: x if math.isfinite(x) else None
     summary.setdefault("holdout", {})[label] = {
