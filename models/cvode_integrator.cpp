@@ -141,6 +141,11 @@ struct CvodeIntegrator::Impl {
       } else {
         nonlinear_solver = check_ptr(SUNNonlinSol_FixedPoint(y, 0, ctx), "SUNNonlinSol_FixedPoint");
         check(CVodeSetNonlinearSolver(mem, nonlinear_solver), "CVodeSetNonlinearSolver");
+        // CVODE keeps h unchanged while the ratio it proposes is below 1.5 (so that a matrix
+        // need not be refactored); Adams with fixed-point iteration has no matrix, and taking
+        // every growth above 5 % cuts the steps by 15 % at rtol 1e-8 (75 -> 64 on the bench's
+        // model) and the depth error from 4.5e-8 to 2e-9 (docs/benchmarks.md, session 17).
+        check(CVodeSetEtaFixedStepBounds(mem, 0.0, 1.05), "CVodeSetEtaFixedStepBounds");
       }
       check(CVodeRootInit(mem, 3, roots), "CVodeRootInit");
       const int directions[3] = {-1, +1, +1};
