@@ -116,6 +116,15 @@ int run(const Arguments& a) {
         "t_max = {} s (column end); their depth and t_stop are where the bound was reached\n",
         unstopped, rows.size(), a.z_max, a.t_max);
 
+  if (options.covariance) {
+    std::size_t without = 0;
+    for (const auto& r : rows) without += r.result.stopped() && !r.spread;
+    if (without)
+      std::cerr << fmt::format(
+          "predict_depth: warning: {} of {} rows have no depth_sigma/t_stop_sigma: a model "
+          "within 1e-3 sigma of the fitted one did not stop or could not be solved there\n",
+          without, rows.size());
+  }
   auto emit = [&](std::ostream& out) {
     if (a.format == "json")
       gi::predict::write_json(out, model, rows);

@@ -43,9 +43,12 @@ std::optional<Spread> propagate(const models::PonceletModel& model,
       models::PonceletModel m = model;
       set_named(m, name, value + by);
       if (!m.validate().empty()) return std::nullopt;  // outside the parameter's range
-      auto r = solve(m, v0);
-      if (!r.stopped()) return std::nullopt;
-      return r;
+      try {
+        auto r = solve(m, v0);
+        if (r.stopped()) return r;
+      } catch (const std::runtime_error&) {  // a neighbour the solvers cannot answer: no σ
+      }
+      return std::nullopt;
     };
     auto up = shifted(step), down = shifted(-step);
     double width = 2.0 * step;
