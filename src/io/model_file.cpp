@@ -1,5 +1,6 @@
 #include "src/io/model_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -130,20 +131,16 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
   return model;
 }
 
-std::optional<ParameterCovariance> parse_covariance(const json& document,
-                                                    const models::PonceletModel& model,
-                                                    const std::string& source) {
-  if (!document.is_object() || !document.contains("covariance")) return std::nullopt;
-  const json& c = require_object(document, "covariance", "", source);
-  reject_unknown_keys(c, {"note", "parameters", "matrix"}, "covariance.", source);
+namespace {
+// "covariance.parameters": names of this model's parameters, each once.
+std::vector<std::string> read_covariance_names(const json& c, const models::PonceletModel& model,
+                                               const std::string& source) {
+  const std::string key = "covariance.parameters";
   if (!c.contains("parameters") || !c.at("parameters").is_array() || c.at("parameters").empty())
-    throw InputError(source, "covariance.parameters",
-                     c.contains("parameters") ? shown(c.at("parameters")) : "",
+    throw InputError(source, key, c.contains("parameters") ? shown(c.at("parameters")) : "",
                      "expected a non-empty list of parameter names such as \"h.h1\"");
-  ParameterCovariance out;
-  std::set<std::string> seen;
+  std::vector<std::string> names;
   for (const json& name : c.at("parameters")) {
-    const std::string key = "covariance.parameters";
     if (!name.is_string())
       throw InputError(source, key, shown(name), "expected a name such as \"h.h1\"");
     const std::string n = name.get<std::string>();
@@ -157,15 +154,22 @@ std::optional<ParameterCovariance> parse_covariance(const json& document,
     if (!known)
       throw InputError(source, key, shown(name),
                        "not a parameter of this model (\"h.\" or \"f.\" and a key of its form)");
-    if (!seen.insert(n).second) throw InputError(source, key, shown(name), "listed twice");
-    out.names.push_back(n);
+    if (std::find(names.begin(), names.end(), n) != names.end())
+      throw InputError(source, key, shown(name), "listed twice");
+    names.push_back(n);
   }
-  const std::size_t p = out.names.size();
+  return names;
+}
+
+// "covariance.matrix": p rows of p finite numbers, row-major.
+std::vector<double> read_covariance_matrix(const json& c, std::size_t p,
+                                           const std::string& source) {
   const std::string key = "covariance.matrix";
   if (!c.contains("matrix") || !c.at("matrix").is_array() || c.at("matrix").size() != p)
     throw InputError(source, key, c.contains("matrix") ? shown(c.at("matrix")) : "",
                      "expected " + std::to_string(p) + " rows of " + std::to_string(p) +
                          " numbers, one per parameter");
+  std::vector<double> matrix;
   for (std::size_t i = 0; i < p; ++i) {
     const json& row = c.at("matrix").at(i);
     const std::string row_key = key + "[" + std::to_string(i) + "]";
@@ -175,24 +179,44 @@ std::optional<ParameterCovariance> parse_covariance(const json& document,
       if (!row.at(j).is_number() || !std::isfinite(row.at(j).get<double>()))
         throw InputError(source, row_key + "[" + std::to_string(j) + "]", shown(row.at(j)),
                          "expected a finite number");
-      out.matrix.push_back(row.at(j).get<double>());
+      matrix.push_back(row.at(j).get<double>());
     }
   }
+  return matrix;
+}
+
+// What makes it a covariance: variances >= 0, symmetric, |c_ij| <= σ_i σ_j.
+void check_covariance(const ParameterCovariance& out, const json& c, const std::string& source) {
+  const std::size_t p = out.names.size();
+  auto entry = [](std::size_t i, std::size_t j) {
+    return "covariance.matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+  };
   for (std::size_t i = 0; i < p; ++i) {
-    const double cii = out.matrix[i * p + i];
-    if (cii < 0.0)
-      throw InputError(source, key + "[" + std::to_string(i) + "][" + std::to_string(i) + "]",
-                       shown(c.at("matrix").at(i).at(i)), "a variance must be >= 0");
+    if (out.at(i, i) < 0.0)
+      throw InputError(source, entry(i, i), shown(c.at("matrix").at(i).at(i)),
+                       "a variance must be >= 0");
     for (std::size_t j = 0; j < i; ++j) {
-      const double a = out.matrix[i * p + j], b = out.matrix[j * p + i];
-      const double scale = std::sqrt(cii * out.matrix[j * p + j]);
+      const double a = out.at(i, j), b = out.at(j, i);
+      const double scale = std::sqrt(out.at(i, i) * out.at(j, j));
       if (std::abs(a - b) > 1e-9 * scale + 1e-300 || std::abs(a) > (1.0 + 1e-9) * scale)
-        throw InputError(source, key + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
-                         shown(c.at("matrix").at(i).at(j)),
+        throw InputError(source, entry(i, j), shown(c.at("matrix").at(i).at(j)),
                          "must equal its mirror [" + std::to_string(j) + "][" + std::to_string(i) +
                              "] and be at most the product of the two sigmas (a covariance)");
     }
   }
+}
+}  // namespace
+
+std::optional<ParameterCovariance> parse_covariance(const json& document,
+                                                    const models::PonceletModel& model,
+                                                    const std::string& source) {
+  if (!document.is_object() || !document.contains("covariance")) return std::nullopt;
+  const json& c = require_object(document, "covariance", "", source);
+  reject_unknown_keys(c, {"note", "parameters", "matrix"}, "covariance.", source);
+  ParameterCovariance out;
+  out.names = read_covariance_names(c, model, source);
+  out.matrix = read_covariance_matrix(c, out.names.size(), source);
+  check_covariance(out, c, source);
   return out;
 }
 
