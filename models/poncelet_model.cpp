@@ -55,6 +55,16 @@ std::vector<std::string> PonceletModel::validate() const {
   return errors;
 }
 
+const ParametricForm* PonceletModel::form_of(std::string_view name) const {
+  const ParametricForm* form = name.starts_with("h.") ? static_cast<const ParametricForm*>(h.get())
+                               : name.starts_with("f.") ? f.get()
+                                                        : nullptr;
+  if (!form) return nullptr;
+  for (const auto& spec : form->parameter_specs())
+    if (spec.name == name.substr(2)) return form;
+  return nullptr;
+}
+
 std::string PonceletModel::describe() const {
   std::ostringstream out;
   out << "m = " << number(mass) << " kg, g = " << number(gravity) << " m/s^2; h: ";

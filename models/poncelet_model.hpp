@@ -11,6 +11,8 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "models/depth_resistance.hpp"
@@ -41,6 +43,14 @@ struct PonceletModel {
   }
   // "h: two-regime (h1 = ..., ...); f: linear (k = ...)".
   std::string describe() const;
+
+  // The form that holds a qualified parameter name ("h.h1", "f.k", as validate() and the
+  // fitter name them), or nullptr when the name has neither prefix or its form lacks the key.
+  // The key itself is name.substr(2).
+  const ParametricForm* form_of(std::string_view name) const;
+  ParametricForm* form_of(std::string_view name) {
+    return const_cast<ParametricForm*>(std::as_const(*this).form_of(name));
+  }
 };
 
 // Why a solution ended.

@@ -144,14 +144,7 @@ std::vector<std::string> read_covariance_names(const json& c, const models::Ponc
     if (!name.is_string())
       throw InputError(source, key, shown(name), "expected a name such as \"h.h1\"");
     const std::string n = name.get<std::string>();
-    const models::ParametricForm* form =
-        n.rfind("h.", 0) == 0   ? static_cast<const models::ParametricForm*>(model.h.get())
-        : n.rfind("f.", 0) == 0 ? model.f.get()
-                                : nullptr;
-    bool known = false;
-    if (form)
-      for (const auto& spec : form->parameter_specs()) known = known || spec.name == n.substr(2);
-    if (!known)
+    if (!model.form_of(n))
       throw InputError(source, key, shown(name),
                        "not a parameter of this model (\"h.\" or \"f.\" and a key of its form)");
     if (std::find(names.begin(), names.end(), n) != names.end())

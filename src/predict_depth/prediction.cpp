@@ -13,20 +13,6 @@
 
 namespace gi::predict {
 
-namespace {
-// The form that holds a covariance name's parameter ("h.h1": the h form).
-const models::ParametricForm& form_of(const models::PonceletModel& model, const std::string& name) {
-  if (name.rfind("h.", 0) == 0) return *model.h;
-  if (name.rfind("f.", 0) == 0) return *model.f;
-  throw std::invalid_argument("covariance: " + name + " is not an h. or f. parameter");
-}
-void set_named(models::PonceletModel& model, const std::string& name, double value) {
-  (name.rfind("h.", 0) == 0 ? static_cast<models::ParametricForm&>(*model.h)
-                            : static_cast<models::ParametricForm&>(*model.f))
-      .set_parameter(name.substr(2), value);
-}
-}  // namespace
-
 std::optional<Spread> propagate(const models::PonceletModel& model,
                                 const models::ParameterCovariance& covariance, double v0,
                                 const models::ImpactResult& base, const Solve& solve) {
@@ -37,11 +23,15 @@ std::optional<Spread> propagate(const models::PonceletModel& model,
     const double sigma = std::sqrt(covariance.at(i, i));
     if (!(sigma > 0.0)) continue;  // exact: no contribution
     const std::string& name = covariance.names[i];
-    const double value = form_of(model, name).parameter(name.substr(2));
+    const models::ParametricForm* form = model.form_of(name);
+    if (!form)
+      throw std::invalid_argument("covariance: " + name + " is not a parameter of the model");
+    const std::string key = name.substr(2);
+    const double value = form->parameter(key);
     const double step = 1e-3 * sigma;
     auto shifted = [&](double by) -> std::optional<models::ImpactResult> {
       models::PonceletModel m = model;
-      set_named(m, name, value + by);
+      m.form_of(name)->set_parameter(key, value + by);
       if (!m.validate().empty()) return std::nullopt;  // outside the parameter's range
       try {
         auto r = solve(m, v0);
