@@ -54,31 +54,6 @@ inline double kronrod_error(double k_minus_g, double asc) {
   return error;
 }
 
-template <class F>
-inline void kronrod21(F&& f, double a, double b, double& value, double& error) {
-  const double c = 0.5 * (a + b), r = 0.5 * (b - a);
-  std::array<double, 21> fx;  // f at c - r x_j (j < 10), c, c + r x_j
-  for (int j = 0; j < 10; ++j) {
-    const double dx = r * kronrod21_x[j];
-    fx[j] = f(c - dx);
-    fx[20 - j] = f(c + dx);
-  }
-  fx[10] = f(c);
-  double k = fx[10] * kronrod21_w[10];
-  double g = 0.0;  // the 10-point Gauss rule has no centre node
-  for (int j = 0; j < 10; ++j) {
-    const double s = fx[j] + fx[20 - j];
-    k += kronrod21_w[j] * s;
-    if (j % 2 == 1) g += gauss10_w[j / 2] * s;
-  }
-  const double mean = 0.5 * k;
-  double asc = kronrod21_w[10] * std::abs(fx[10] - mean);
-  for (int j = 0; j < 10; ++j)
-    asc += kronrod21_w[j] * (std::abs(fx[j] - mean) + std::abs(fx[20 - j] - mean));
-  value = k * r;
-  error = kronrod_error((k - g) * r, asc * std::abs(r));
-}
-
 // Patterson's extensions of that rule (Math. Comp. 22, 1968; QUADPACK's QNG): the 43-point rule
 // adds 22 nodes to the 21 Kronrod ones and is exact to degree 64, the 87-point rule adds 44 more
 // and is exact to degree 130. Positive halves, descending, and the weights of every node of each
@@ -178,6 +153,36 @@ inline double pair_sum(const double* w, const double* minus, const double* plus,
   return sum;
 }
 
+// The 21-point Gauss–Kronrod rule on [c - r, c + r]: its values (kept for the extensions), its
+// sum K (the integral is K r), the 10-point Gauss sum G and the error estimate.
+struct Kronrod21Stage {
+  std::array<double, 10> minus, plus;  // f(c - r x_j), f(c + r x_j)
+  double centre = 0.0, k = 0.0, g = 0.0, error = 0.0;
+};
+template <class F>
+Kronrod21Stage kronrod21_stage(F& f, double c, double r) {
+  Kronrod21Stage s;
+  sample_pairs(f, c, r, kronrod21_x.data(), 10, s.minus.data(), s.plus.data());
+  s.centre = f(c);
+  s.k = kronrod21_w[10] * s.centre;  // the 10-point Gauss rule has no centre node
+  for (int j = 0; j < 10; ++j) {
+    const double pair = s.minus[std::size_t(j)] + s.plus[std::size_t(j)];
+    s.k += kronrod21_w[std::size_t(j)] * pair;
+    if (j % 2 == 1) s.g += gauss10_w[std::size_t(j / 2)] * pair;
+  }
+  const double asc = rule_asc(0.5 * s.k, kronrod21_w[10], s.centre, kronrod21_w.data(),
+                              s.minus.data(), s.plus.data(), 10);
+  s.error = kronrod_error((s.k - s.g) * r, asc * std::abs(r));
+  return s;
+}
+template <class F>
+inline void kronrod21(F&& f, double a, double b, double& value, double& error) {
+  const double r = 0.5 * (b - a);
+  const auto s = kronrod21_stage(f, 0.5 * (a + b), r);
+  value = s.k * r;
+  error = s.error;
+}
+
 template <class F>
 Progressive progressive_rule(F&& f, double a, double b, double tol_rel, double tol_abs,
                              int max_points = 87) {
@@ -185,20 +190,11 @@ Progressive progressive_rule(F&& f, double a, double b, double tol_rel, double t
   auto accept = [&](double value, double error) {
     return error <= std::max(tol_abs, tol_rel * std::abs(value)) || !std::isfinite(value);
   };
-  // 21 points: f at c -/+ r x_j and the centre.
-  std::array<double, 10> km, kp;
-  sample_pairs(f, c, r, kronrod21_x.data(), 10, km.data(), kp.data());
-  const double f_centre = f(c);
-  double k21 = kronrod21_w[10] * f_centre, g10 = 0.0;
-  for (int j = 0; j < 10; ++j) {
-    const double s = km[std::size_t(j)] + kp[std::size_t(j)];
-    k21 += kronrod21_w[std::size_t(j)] * s;
-    if (j % 2 == 1) g10 += gauss10_w[std::size_t(j / 2)] * s;
-  }
-  Progressive out{k21 * r, 0.0, 21};
-  out.error =
-      kronrod_error((k21 - g10) * r, r * rule_asc(0.5 * k21, kronrod21_w[10], f_centre,
-                                                  kronrod21_w.data(), km.data(), kp.data(), 10));
+  const auto k21_stage = kronrod21_stage(f, c, r);
+  const auto& km = k21_stage.minus;
+  const auto& kp = k21_stage.plus;
+  const double f_centre = k21_stage.centre, k21 = k21_stage.k;
+  Progressive out{k21 * r, k21_stage.error, 21};
   if (accept(out.value, out.error) || max_points < 43) return out;
 
   // 43 points: 22 more.
