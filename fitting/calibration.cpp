@@ -387,19 +387,24 @@ void estimate_uncertainties(
   const auto& sv = svd.singularValues();
   const auto& V = svd.matrixV();
   const double tol = 1e-10 * (sv.size() ? sv[0] : 0.0);
-  for (std::size_t i = 0; i < p; ++i) {
-    double var = 0.0;
-    bool null = false;
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      const double vik = V(Eigen::Index(i), k);
-      if (sv[k] > tol && sv[k] > 0.0)
-        var += vik * vik / (sv[k] * sv[k]);
-      else if (std::abs(vik) > 1e-3)
-        null = true;
+  auto resolved = [&](Eigen::Index k) { return sv[k] > tol && sv[k] > 0.0; };
+  // The covariance s² V diag(1 / σ_k²) Vᵀ over the resolved directions; its diagonal gives the σ.
+  std::vector<double> covariance(p * p, 0.0);
+  for (std::size_t i = 0; i < p; ++i)
+    for (std::size_t j = 0; j < p; ++j) {
+      double c = 0.0;
+      for (Eigen::Index k = 0; k < sv.size(); ++k)
+        if (resolved(k)) c += V(Eigen::Index(i), k) * V(Eigen::Index(j), k) / (sv[k] * sv[k]);
+      covariance[i * p + j] = s2 * c;
     }
-    if (reach[i] < 1e-6 * largest) null = true;
+  bool complete = true;  // every parameter has a finite variance
+  for (std::size_t i = 0; i < p; ++i) {
+    bool null = reach[i] < 1e-6 * largest;
+    for (Eigen::Index k = 0; k < sv.size(); ++k)
+      if (!resolved(k) && std::abs(V(Eigen::Index(i), k)) > 1e-3) null = true;
     auto& e = fit.parameters[i];
-    e.sigma = null ? std::numeric_limits<double>::infinity() : std::sqrt(s2 * var);
+    e.sigma = null ? std::numeric_limits<double>::infinity() : std::sqrt(covariance[i * p + i]);
+    complete = complete && !null;
     // A parameter the data cannot pin down: in a null direction of J, or known no better than
     // its own size (and not simply zero because the optimum sits on its lower bound).
     if (null ||
@@ -410,20 +415,8 @@ void estimate_uncertainties(
                                    : "its uncertainty exceeds its value"));
     }
   }
-  // The whole covariance, V diag(s² / σ_k²) Vᵀ over the resolved directions, when every
-  // parameter has a finite variance (a null direction would make it meaningless).
-  bool complete = true;
-  for (const auto& e : fit.parameters) complete = complete && std::isfinite(e.sigma);
-  if (!complete) return;
-  fit.covariance.assign(p * p, 0.0);
-  for (std::size_t i = 0; i < p; ++i)
-    for (std::size_t j = 0; j < p; ++j) {
-      double c = 0.0;
-      for (Eigen::Index k = 0; k < sv.size(); ++k)
-        if (sv[k] > tol && sv[k] > 0.0)
-          c += V(Eigen::Index(i), k) * V(Eigen::Index(j), k) / (sv[k] * sv[k]);
-      fit.covariance[i * p + j] = s2 * c;
-    }
+  // Kept only when every variance is finite: a null direction makes the matrix meaningless.
+  if (complete) fit.covariance = std::move(covariance);
 }
 
 void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, CandidateFit& fit) {
