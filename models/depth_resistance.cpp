@@ -6,7 +6,7 @@
 
 namespace gi::models {
 
-double DepthResistance::integrate_decayed(double a, double z0, double z1, Decay) const {
+double DepthResistance::integrate_decayed(double a, double z0, double z1, Decay, FixedEnd) const {
   return decayed_integral_by_quadrature(a, z0, z1);
 }
 

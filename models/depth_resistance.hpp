@@ -17,6 +17,12 @@
 
 namespace gi::models {
 
+// Which end of [z0, z1] a caller holds fixed over a run of integrate_decayed calls (the
+// depth-space solver: the region's start going forward, the stop going back). A form may then
+// arrange its closed form so that what depends on that end alone repeats, and memoize it; the
+// value stays a pure function of the arguments, the hint included.
+enum class FixedEnd { none, lower, upper };
+
 class DepthResistance : public ParametricForm {
  public:
   virtual double force(double z) const = 0;        // f(z), N
@@ -26,12 +32,12 @@ class DepthResistance : public ParametricForm {
   virtual double limit_force() const = 0;
   // I(a, z0, z1) = ∫_{z0}^{z1} exp(-a (z1 - s)) f(s) ds  [N·m], a >= 0 in 1/m, 0 <= z0 <= z1.
   double decayed_integral(double a, double z0, double z1) const {
-    return integrate_decayed(a, z0, z1, decay(a, z1 - z0));
+    return integrate_decayed(a, z0, z1, decay(a, z1 - z0), FixedEnd::none);
   }
   // The same with k = decay(a, z1 - z0) given: the depth-space solver has it at every u(z), and
   // a closed form that needs e^{-aΔ} or ∫_0^Δ e^{-ar} dr takes them from it (the exponential
   // form). The default is decayed_integral_by_quadrature; forms with a closed form override it.
-  virtual double integrate_decayed(double a, double z0, double z1, Decay k) const;
+  virtual double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const;
   // Adaptive Gauss–Kronrod quadrature of I, the reference the closed forms are tested against.
   double decayed_integral_by_quadrature(double a, double z0, double z1) const;
   virtual std::unique_ptr<DepthResistance> clone() const = 0;

@@ -35,7 +35,7 @@ class RegionProfile {
     if (!(delta > 0.0)) return r_.u_begin;
     const Decay k = decay(r_.a, delta);
     return k.factor * r_.u_begin + two_g_ * k.length -
-           two_over_m_ * f_.integrate_decayed(r_.a, r_.begin, z, k);
+           two_over_m_ * f_.integrate_decayed(r_.a, r_.begin, z, k, FixedEnd::lower);
   }
   // Backward from a root d (u(d) = 0): accurate near the root, where the forward form
   // subtracts nearly equal numbers.
@@ -43,7 +43,9 @@ class RegionProfile {
     const double delta = d - z;
     if (!(delta > 0.0)) return 0.0;
     const Decay k = decay(r_.a, delta);
-    return (two_over_m_ * f_.integrate_decayed(r_.a, z, d, k) - two_g_ * k.length) / k.factor;
+    return (two_over_m_ * f_.integrate_decayed(r_.a, z, d, k, FixedEnd::upper) -
+            two_g_ * k.length) /
+           k.factor;
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;

@@ -92,9 +92,42 @@ double thin_decayed_integral(double f_inf, double lambda, double a, double z0, d
   return length * (-f_inf * em1 * eps[0] - f_inf * e * sum);
 }
 
+// The thin case from the surface (z0 = 0, where the solver's first region starts), q = L/λ <=
+// 0.1 and x = aL <= 1/4, by the double series of f = f_inf Σ_{n>=1} (-1)^{n+1} (s/λ)^{2n} / n!
+// against ∫_0^L e^{-a(L-s)} s^{2n} ds = L^{2n+1} Σ_j (-x)^j (2n)! / (2n+j+1)!:
+//   I = f_inf L Σ_{n=1}^{7} q^{2n} Σ_{j=0}^{11} c_nj x^j,
+//   c_nj = (-1)^{n+1+j} (2n)! / (n! (2n+j+1)!).
+// No moments, no Hermite recurrence, no exp: 84 multiply-adds. Truncation: the n = 8 and j = 12
+// terms are below 1e-17 of the first, q^2/3.
+constexpr int surface_orders = 7, surface_powers = 12;
+consteval std::array<std::array<double, surface_powers>, surface_orders> surface_series() {
+  std::array<std::array<double, surface_powers>, surface_orders> c{};
+  for (int n = 1; n <= surface_orders; ++n) {
+    double ratio = 1.0 / (2 * n + 1);  // (2n)! / (2n+j+1)!, built up over j
+    double n_factorial = 1.0;
+    for (int m = 2; m <= n; ++m) n_factorial *= m;
+    for (int j = 0; j < surface_powers; ++j) {
+      if (j > 0) ratio /= 2 * n + j + 1;
+      c[std::size_t(n - 1)][std::size_t(j)] =
+          (((n + 1 + j) % 2) ? -1.0 : 1.0) * ratio / n_factorial;
+    }
+  }
+  return c;
+}
+constexpr auto surface_coefficients = surface_series();
+
+double surface_decayed_integral(double f_inf, double lambda, double a, double length) {
+  const double q2 = (length / lambda) * (length / lambda), x = a * length;
+  double sum = 0.0;
+  for (int n = surface_orders - 1; n >= 0; --n)
+    sum = sum * q2 + detail::horner(surface_coefficients[std::size_t(n)], x);
+  return f_inf * length * q2 * sum;
+}
+
 // The depth-space solver evaluates the integral many times with one end fixed (u(z) forward
-// from a region's start, and backward from its stop), so the erf term of that end, and going
-// backward the exponential too, repeat their arguments from call to call. A one-entry memo per
+// from a region's start, and backward from its stop), so the erf term of that end and the part
+// of the exponential factor that depends on it repeat their arguments from call to call (the
+// caller says which end, FixedEnd). A one-entry memo per
 // term, keyed by the function and its exact argument: a hit returns the very bits the call
 // would, so results do not depend on the order of calls; thread_local, so that a const form
 // shared by threads stays safe.
@@ -104,7 +137,8 @@ struct Memo {
   double arg = std::numeric_limits<double>::quiet_NaN();  // never equal: the first call misses
   double value = 0.0;
 };
-thread_local Memo memo_lo, memo_hi, memo_exp;  // the z0 end's term, the z1 end's, the factor
+// The z0 end's erf term, the z1 end's, and the factor E in its two forms.
+thread_local Memo memo_lo, memo_hi, memo_exp, memo_exp_lower;
 
 double memoized(Memo& m, Fn fn, double arg) {
   if (arg == m.arg && fn == m.fn) return m.value;
@@ -135,7 +169,10 @@ double ExponentialResistance::force_slope(double z) const {
 
 // ∫ e^{-a(z1-s)} f_inf (1 - e^{-(s/λ)²}) ds = f_inf [(1 - e^{-aL})/a - J],  L = z1 - z0, and
 // completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 E [erf x1 - erf x0] with
-// E = e^{x1² - (z1/λ)²} = e^{c (c - 2 z1/λ)}: one exp, and the erf difference taken on the
+// E = e^{x1² - (z1/λ)²} = e^{c (c - 2 z1/λ)} = e^{c (c - 2 z0/λ)} e^{-aL}: with z0 held fixed
+// (FixedEnd::lower) the first factor repeats and e^{-aL} is k's, so no exp is left to take,
+// where both factors are normal numbers (exponents below 700); otherwise one exp of the first
+// form, which repeats with z1 fixed. The erf difference is taken on the
 // side where it does not cancel beyond the difference itself:
 //   x0 >= 0:      erfc x0 - erfc x1       (E <= 1: nothing overflows; what underflows is
 //                                          below 1e-290 of the result)
@@ -144,12 +181,14 @@ double ExponentialResistance::force_slope(double z) const {
 // Further left (-x1 >= 25, a thick decay with c > 25 above z1) each term keeps its own
 // scaling, J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)], every exponent
 // <= 0.
-double ExponentialResistance::integrate_decayed(double a, double z0, double z1, Decay k) const {
+double ExponentialResistance::integrate_decayed(double a, double z0, double z1, Decay k,
+                                                FixedEnd fixed) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
   const double y1_sq = (z1 / lam) * (z1 / lam);
   if (length * std::min(y1_sq, 1.0) <= 1e-3 * lam)
-    return thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
+    return z0 == 0.0 && a * length <= 0.25 ? surface_decayed_integral(f_inf(), lam, a, length)
+                                           : thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
   const double c = 0.5 * a * lam;
   const double y0 = z0 / lam, y1 = z1 / lam;
   const double x0 = y0 - c, x1 = y1 - c;
@@ -159,7 +198,10 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
-    const double e = memoized(memo_exp, Fn::exp, c * (c - 2.0 * y1));
+    const double lower_exponent = c * (c - 2.0 * y0);
+    const double e = fixed == FixedEnd::lower && lower_exponent < 700.0 && a * length < 700.0
+                         ? memoized(memo_exp_lower, Fn::exp, lower_exponent) * k.factor
+                         : memoized(memo_exp, Fn::exp, c * (c - 2.0 * y1));
     if (x0 >= 0.0)
       j = scale * e * (memoized(memo_lo, Fn::erfc, x0) - memoized(memo_hi, Fn::erfc, x1));
     else if (x1 <= 0.0)

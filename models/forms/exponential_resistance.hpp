@@ -21,7 +21,7 @@ class ExponentialResistance final : public DepthResistance {
   double limit_force() const override { return f_inf(); }
   // Closed form through one exp and an erf or erfc pair (erfcx far from the centre of the
   // completed square); no quadrature.
-  double integrate_decayed(double a, double z0, double z1, Decay k) const override;
+  double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const override;
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<ExponentialResistance>(*this);
   }

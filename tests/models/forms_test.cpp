@@ -67,7 +67,8 @@ TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
 
 // The exponential form's closed form takes the erf difference one of four ways, by where the
 // completed square's centre c = aλ/2 lies against z0/λ and z1/λ (and the fourth, c > z1/λ + 25,
-// with each term scaled apart). Every way, and both sides of each switch, against quadrature.
+// with each term scaled apart). Every way, and both sides of each switch, against quadrature,
+// with every FixedEnd hint (with z0 held the factor E is taken from e^{-aL}, where that is safe).
 TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
   auto f = make_depth_resistance("exponential");
   const double lambda = 0.01;
@@ -80,11 +81,33 @@ TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
                           std::pair{c - 26.0, c - 25.02}, std::pair{c - 30.0, c - 24.98}}) {
       if (y0 < 0.0 || !(y1 > y0)) continue;
       const double z0 = y0 * lambda, z1 = y1 * lambda;
-      const double closed = f->decayed_integral(a, z0, z1);
       const double numeric = f->decayed_integral_by_quadrature(a, z0, z1);
-      ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
-      EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
-          << "c=" << c << " [" << y0 << "," << y1 << "] (z / lambda)";
+      for (auto fixed : {FixedEnd::none, FixedEnd::lower, FixedEnd::upper}) {
+        const double closed = f->integrate_decayed(a, z0, z1, decay(a, z1 - z0), fixed);
+        ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
+        EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
+            << "c=" << c << " [" << y0 << "," << y1 << "] (z / lambda), hint "
+            << static_cast<int>(fixed);
+      }
+    }
+  }
+}
+
+// From the surface (z0 = 0) a thin interval takes a double power series in (z1/λ)² and a z1
+// instead of the Hermite expansion about z1: both agree with quadrature, and with each other to
+// a few ulps (z0 = 1e-300 takes the general thin path and changes the integral by ~1e-300 f').
+TEST(ExponentialForm, SurfaceSeriesAgreesWithQuadratureAndTheGeneralThinPath) {
+  auto f = make_depth_resistance("exponential");
+  const double lambda = 0.02;
+  f->set_parameters(std::vector{3.0, lambda});
+  for (double q : {1e-7, 1e-4, 0.01, 0.05, 0.099}) {
+    for (double x : {0.0, 1e-6, 0.01, 0.1, 0.25, 0.3}) {
+      const double length = q * lambda, a = x / length;
+      const double surface = f->decayed_integral(a, 0.0, length);
+      const double general = f->decayed_integral(a, 1e-300, length);
+      const double numeric = f->decayed_integral_by_quadrature(a, 0.0, length);
+      EXPECT_NEAR(surface, numeric, 5e-14 * numeric) << "q=" << q << " x=" << x;
+      EXPECT_NEAR(surface, general, 2e-14 * general) << "q=" << q << " x=" << x;
     }
   }
 }
@@ -98,13 +121,18 @@ TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
   for (double z : {0.004, 0.011, 0.02, 0.035, 0.06}) ends.push_back({0.002, z});  // z0 fixed
   for (double z : {0.0, 0.004, 0.011, 0.02, 0.03}) ends.push_back({z, 0.035});    // z1 fixed
   for (double a : {0.0, 30.0, 4000.0}) {
+    // The first five with z0 held (the solver's forward calls), the rest with z1 held.
+    auto integral = [&](std::size_t i) {
+      const auto [z0, z1] = ends[i];
+      return f->integrate_decayed(a, z0, z1, decay(a, z1 - z0),
+                                  i < 5 ? FixedEnd::lower : FixedEnd::upper);
+    };
     std::vector<double> forward, backward(ends.size());
-    for (auto [z0, z1] : ends) forward.push_back(f->decayed_integral(a, z0, z1));
-    for (std::size_t i = ends.size(); i-- > 0;)
-      backward[i] = f->decayed_integral(a, ends[i].first, ends[i].second);
+    for (std::size_t i = 0; i < ends.size(); ++i) forward.push_back(integral(i));
+    for (std::size_t i = ends.size(); i-- > 0;) backward[i] = integral(i);
     for (std::size_t i = 0; i < ends.size(); ++i) {
-      EXPECT_EQ(forward[i], backward[i]) << "a=" << a << " [" << ends[i].first << ","
-                                         << ends[i].second << "]";
+      EXPECT_EQ(forward[i], backward[i])
+          << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
       const double numeric = f->decayed_integral_by_quadrature(a, ends[i].first, ends[i].second);
       EXPECT_NEAR(forward[i], numeric, 1e-12 * std::abs(numeric) + 1e-300);
     }
