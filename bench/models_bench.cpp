@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -36,6 +37,20 @@ double time_per_call(Fn&& fn, double min_seconds = 0.3) {
   return elapsed / calls;
 }
 
+// Minimum and median of `repeats` measurements of time_per_call: this machine's two vCPUs drift
+// by tens of per cent from minute to minute, so one measurement says little.
+struct Timing {
+  double min = 0.0, median = 0.0;
+};
+template <class Fn>
+Timing timing(Fn&& fn, int repeats) {
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) t.push_back(time_per_call(fn));
+  std::sort(t.begin(), t.end());
+  const std::size_t n = t.size();
+  return {t.front(), n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2])};
+}
+
 PonceletModel paper_like(std::string_view h_form, std::string_view f_form) {
   auto h = make_velocity_drag(h_form);
   if (h_form == "constant") h->set_parameter("h", 0.6);
@@ -54,6 +69,10 @@ int main(int argc, char** argv) {
       "Work-precision of the Poncelet solvers: CVODE Adams and BDF over rtol 1e-3 ... 1e-12 "
       "against the exact depth-space path (error in depth and stopping time, time per "
       "trajectory), and the time per exact query of every form combination; Markdown on stdout."};
+  int repeats = 5;
+  app.add_option("--repeats", repeats, "timings per row; the table shows their minimum and median")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   const std::vector<double> speeds = {1.0, 2.0, 5.0, 10.0};
   const auto model = paper_like("two-regime", "linear");
@@ -63,8 +82,10 @@ int main(int argc, char** argv) {
   fmt::print(
       "## m = 0.0509 kg, v0 = 1, 2, 5, 10 m/s; error = max relative error vs the exact path\n\n");
   fmt::print(
-      "| method | rtol | steps | max rel. error d | max rel. error t_stop | µs / trajectory |\n");
-  fmt::print("| --- | --- | --- | --- | --- | --- |\n");
+      "| method | rtol | steps | max rel. error d | max rel. error t_stop | µs / trajectory, min "
+      "| median of {} |\n",
+      repeats);
+  fmt::print("| --- | --- | --- | --- | --- | --- | --- |\n");
   std::vector<ImpactResult> reference;
   for (double v0 : speeds) reference.push_back(exact.solve(model, v0));
   for (auto method : {CvodeMethod::adams, CvodeMethod::bdf}) {
@@ -80,22 +101,26 @@ int main(int argc, char** argv) {
         steps += r.steps;
       }
       std::size_t k = 0;
-      const double seconds = time_per_call([&] {
-        volatile double sink = cvode.integrate(model, speeds[k++ % speeds.size()]).depth;
-        (void)sink;
-      });
-      fmt::print("| {} | 1e-{:02d} | {:.0f} | {:.1e} | {:.1e} | {:.1f} |\n",
+      const auto seconds = timing(
+          [&] {
+            volatile double sink = cvode.integrate(model, speeds[k++ % speeds.size()]).depth;
+            (void)sink;
+          },
+          repeats);
+      fmt::print("| {} | 1e-{:02d} | {:.0f} | {:.1e} | {:.1e} | {:.1f} | {:.1f} |\n",
                  method == CvodeMethod::adams ? "Adams" : "BDF", e,
-                 static_cast<double>(steps) / speeds.size(), err_d, err_t, seconds * 1e6);
+                 static_cast<double>(steps) / speeds.size(), err_d, err_t, seconds.min * 1e6,
+                 seconds.median * 1e6);
     }
   }
 
   fmt::print(
       "\n## Exact depth-space path: time per query (depth and t_stop), v0 cycling 1..10 m/s\n\n");
   fmt::print(
-      "| h | f | µs / query | integrand evaluations / query | agreement with CVODE rtol 1e-12 "
-      "(max rel. d, t) |\n");
-  fmt::print("| --- | --- | --- | --- | --- |\n");
+      "| h | f | µs / query, min | median of {} | integrand evaluations / query | agreement with "
+      "CVODE rtol 1e-12 (max rel. d, t) |\n",
+      repeats);
+  fmt::print("| --- | --- | --- | --- | --- | --- |\n");
   for (auto h : velocity_drag_forms()) {
     for (auto f : depth_resistance_forms()) {
       const auto m = paper_like(h, f);
@@ -110,11 +135,14 @@ int main(int argc, char** argv) {
         err_t = std::max(err_t, std::abs(b.time / a.time - 1.0));
       }
       int k = 0;
-      const double seconds = time_per_call([&] {
-        volatile double sink = exact.solve(m, 1.0 + (k++ % 10), limits).depth;
-        (void)sink;
-      });
-      fmt::print("| {} | {} | {:.2f} | {:.0f} | {:.1e}, {:.1e} |\n", h, f, seconds * 1e6,
+      const auto seconds = timing(
+          [&] {
+            volatile double sink = exact.solve(m, 1.0 + (k++ % 10), limits).depth;
+            (void)sink;
+          },
+          repeats);
+      fmt::print("| {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.1e}, {:.1e} |\n", h, f,
+                 seconds.min * 1e6, seconds.median * 1e6,
                  static_cast<double>(evaluations) / speeds.size(), err_d, err_t);
     }
   }
