@@ -852,8 +852,17 @@ def main():
     ap.add_argument("--reference", help="also write the small reference copy here")
     ap.add_argument("--blocks", type=int, default=400,
                     help="rows of each reference trace (block means; default 400)")
+    ap.add_argument("--traces-only", action="store_true",
+                    help="only write the block-mean traces of OUT's HDF5 impacts into --reference "
+                         "(what reproduce-paper fits), then stop")
     a = ap.parse_args()
     out = a.out
+    if a.traces_only:
+        if not a.reference:
+            ap.error("--traces-only needs --reference (where the traces go)")
+        write_traces(a.reference, load_impacts(os.path.join(out, "D10")),
+                     load_impacts(os.path.join(out, "D5")), a.blocks)
+        return
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     summary, lines = {"scale": a.scale}, []
     lines += [f"# Drag-force regimes in granular impact, reproduced ({a.scale} scale)\n",
@@ -964,6 +973,25 @@ def write_reference(ref, out, d10, d5, blocks):
     merge_timings(os.path.join(ref, "timings.csv"), os.path.join(out, "timings.csv"))
     for path in glob.glob(os.path.join(out, "figures", "*.png")):
         shutil.copy(path, os.path.join(ref, "figures"))
+    write_traces(ref, d10, d5, blocks)
+    print(f"paper_report: reference copy in {ref}")
+
+
+def write_if_changed(path, text):
+    """Writes text unless the file already holds it, so that an unchanged trace keeps its time
+    stamp (reproduce-paper refits only when a trace is newer than the model)."""
+    if os.path.exists(path):
+        with open(path) as fh:
+            if fh.read() == text:
+                return
+    with open(path, "w") as fh:
+        fh.write(text)
+
+
+def write_traces(ref, d10, d5, blocks):
+    """The block-mean trace (and force chains) of every impact read from HDF5 into ref/traces:
+    what the fits of reproduce-paper read for every speed, whichever machine ran it."""
+    os.makedirs(os.path.join(ref, "traces"), exist_ok=True)
     for label, group in (("D10", d10), ("D5", d5)):
         for i in group:
             if i.get("from_reference"):
@@ -975,20 +1003,21 @@ def write_reference(ref, out, d10, d5, blocks):
             edges = np.unique(np.linspace(0, n, min(blocks, n) + 1).round().astype(int))
             dt = float(i["t"][1] - i["t"][0]) if n > 1 else 0.0
             v0 = f"{i['v0']:g}".replace(".", "p")
-            with open(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), "w") as fh:
-                fh.write(f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
-                         f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
-                         f"# t_stop={i['t_stop']!r}\n# stop_ratio={i['stop_ratio']!r}\n"
-                         + (f"# t_halt={i['t_halt']!r}\n# depth_halt={i['depth_halt']!r}\n"
-                            if lifted(i) else "") +
-                         f"# sample_interval={dt!r}\n"
-                         f"# ended={i['ended']}\n# wall_seconds={i['wall']!r}\n"
-                         f"# source={os.path.basename(i['path'])}, block means of {n} samples\n")
-                fh.write("t,z,v,F,F_avg,duration\n")
-                for a, b in zip(edges[:-1], edges[1:]):
-                    cells = [float(np.mean(i[key][a:b])) for key in ("t", "z", "v", "F", "F_avg")]
-                    cells.append((b - a) * dt)
-                    fh.write(",".join(repr(c) for c in cells) + "\n")
+            text = (f"# mass={i['mass']!r}\n# v0={i['v0']!r}\n# g={i['g']!r}\n"
+                    f"# diameter={i['diameter']!r}\n# depth={i['depth']!r}\n"
+                    f"# t_stop={i['t_stop']!r}\n# stop_ratio={i['stop_ratio']!r}\n"
+                    + (f"# t_halt={i['t_halt']!r}\n# depth_halt={i['depth_halt']!r}\n"
+                       if lifted(i) else "") +
+                    f"# sample_interval={dt!r}\n"
+                    f"# ended={i['ended']}\n# wall_seconds={i['wall']!r}\n"
+                    f"# source={os.path.basename(i['path'])}, block means of {n} samples\n"
+                    "t,z,v,F,F_avg,duration\n")
+            rows = []
+            for a, b in zip(edges[:-1], edges[1:]):
+                cells = [float(np.mean(i[key][a:b])) for key in ("t", "z", "v", "F", "F_avg")]
+                cells.append((b - a) * dt)
+                rows.append(",".join(repr(c) for c in cells) + "\n")
+            write_if_changed(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), text + "".join(rows))
             if i["snapshots"]:  # the force chains (contacts in the slab, x-z plane), 6 digits
                 with open(os.path.join(ref, "traces", f"{label}-v{v0}{CHAINS_SUFFIX}"), "w") as fh:
                     fh.write(f"# force chains of {os.path.basename(i['path'])}: the "
@@ -1001,7 +1030,6 @@ def write_reference(ref, out, d10, d5, blocks):
                         for a, b, fn in zip(snap["a"][keep], snap["b"][keep], snap["fn"][keep]):
                             cells = [snap["time"], a[0], a[2], b[0], b[2], fn]
                             fh.write(",".join(f"{c:.6g}" for c in cells) + "\n")
-    print(f"paper_report: reference copy in {ref}")
 
 
 if __name__ == "__main__":

@@ -45,7 +45,8 @@ grep -q "Predictive test (D10, leave-one-out over 4 speeds)" "$report" || fail "
 [ "$(ls "$out/ref/traces" | grep -vc -- -chains)" = 7 ] || fail "reference traces"
 [ -s "$out/ref/traces/D10-v2-chains.csv" ] || fail "no force chains in the reference copy"
 # Resume: nothing left to do but the report.
-"$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" >"$out/log2" 2>&1
+"$root/scripts/reproduce-paper" --scale small --no-build -j 1 --out "$out/r" --reference "$out/ref" \
+  >"$out/log2" 2>&1
 [ "$(grep -c 'done (' "$out/log2")" = 7 ] || { cat "$out/log2"; fail "the second run did not skip the 7 impacts"; }
 grep -q "is up to date" "$out/log2" || fail "the second run refitted unchanged traces"
 # A later session: a new results folder, no bed, only the committed copy. Nothing is rerun; the
@@ -57,6 +58,17 @@ grep -q "on the 4 D10 traces" "$out/log3" || fail "the later run did not fit the
 for fig in fig1-coordination fig2-dynamics fig5-force-chains predict-D10; do
   [ -s "$out/later/figures/$fig.png" ] || fail "later run: missing figure $fig.png"
 done
+# The fits read the committed block means for every speed, so the later run's models are the
+# first run's, to the last digit (full HDF5 traces beside block means would change them).
+/usr/bin/python3 - "$out/r/fit" "$out/later/fit" <<'PY' || fail "the later run's models differ from the first run's"
+import json, sys
+for part in ("D10", "D5"):
+    a, b = (json.load(open(f"{d}/{part}-model.json")) for d in sys.argv[1:])
+    assert a["model"] == b["model"] and a["covariance"] == b["covariance"], part
+    keys = ("h", "f", "parameters", "covariance", "rss", "bic")
+    assert [[c.get(k) for k in keys] for c in a["candidates"]] == \
+        [[c.get(k) for k in keys] for c in b["candidates"]], part
+PY
 /usr/bin/python3 - "$out/r/summary.json" "$out/later/summary.json" <<'PY' || fail "later summary"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])

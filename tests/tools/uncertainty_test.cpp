@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "fitting/calibration.hpp"
@@ -108,6 +109,35 @@ TEST(Uncertainty, OneSidedAtARangeLimitAndZeroVariance) {
   ASSERT_TRUE(zero.has_value());
   EXPECT_EQ(zero->depth, 0.0);
   EXPECT_EQ(zero->time, 0.0);
+}
+
+// A neighbour the solvers cannot answer (they throw std::runtime_error, as a quadrature that
+// does not converge does) is treated like one outside the range: the other side's difference
+// serves; with neither side there is no σ, never a made-up one.
+TEST(Uncertainty, ASolverFailureAtANeighbourFallsBackToOneSideOrToNoSigma) {
+  const auto model = two_regime_linear(1.6, 0.55, 0.012, 60.0);
+  const double k = 60.0, sigma_k = 0.5, v0 = 4.0;
+  models::ParameterCovariance c{{"f.k"}, {sigma_k * sigma_k}};
+  const auto base = solve(model, v0);
+  auto k_of = [](const models::PonceletModel& m) { return m.f->parameter("k"); };
+  // Fails above k: the backward difference over one step must be used.
+  const predict::Solve fails_above = [&](const models::PonceletModel& m, double v) {
+    if (k_of(m) > k) throw std::runtime_error("cannot answer");
+    return solve(m, v);
+  };
+  const auto one_sided = predict::propagate(model, c, v0, base, fails_above);
+  ASSERT_TRUE(one_sided.has_value());
+  const auto central = predict::propagate(model, c, v0, base, solve);
+  ASSERT_TRUE(central.has_value());
+  EXPECT_GT(central->depth, 0.0);
+  EXPECT_NEAR(one_sided->depth, central->depth, 1e-3 * central->depth);
+  EXPECT_NEAR(one_sided->time, central->time, 1e-3 * central->time);
+  // Fails on both sides: no spread at all.
+  const predict::Solve fails_off_base = [&](const models::PonceletModel& m, double v) {
+    if (k_of(m) != k) throw std::runtime_error("cannot answer");
+    return solve(m, v);
+  };
+  EXPECT_FALSE(predict::propagate(model, c, v0, base, fails_off_base).has_value());
 }
 
 // End to end: 16 noise realisations of three z(t) traces (1, 3, 6 m/s; 0.2 mm white noise) of a
