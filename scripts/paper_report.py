@@ -41,6 +41,8 @@ PAPER = {
 
 CHAINS_KEPT = 4000  # contacts per snapshot in the committed force chains (the visible ones)
 CHAINS_SUFFIX = "-chains.csv"  # LABEL-vV.csv is a trace, LABEL-vV-chains.csv its force chains
+# The impacts of the paper's Fig. 3 (m/s), which the paper-scale study runs.
+PAPER_SPEEDS = {"D10": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10], "D5": [1, 2, 3, 6, 7, 8, 10, 11, 12, 15]}
 
 
 def attr(f, name, default=None):
@@ -916,6 +918,17 @@ def main():
                      "on s1, runs whose time steps differ by one part in a million scatter by 2 % in "
                      "depth and 4 % in t_stop (docs/benchmarks.md, session 11), so differences of that "
                      "size here are not resolved.\n")
+        if a.scale == "paper":
+            have = {"D10": {i["v0"] for i in d10}, "D5": {i["v0"] for i in d5}}
+            sizes = {"D10": "D = 10 d_g", "D5": "D = 5 d_g"}
+            missing = [f"{sizes[k]} at {', '.join(f'{v:g}' for v in vs)} m/s"
+                       for k in PAPER_SPEEDS
+                       for vs in [[v for v in PAPER_SPEEDS[k] if v not in have[k]]] if vs]
+            summary["missing_impacts"] = {k: [v for v in PAPER_SPEEDS[k] if v not in have[k]]
+                                          for k in PAPER_SPEEDS}
+            if missing:
+                table.append("Not run yet (the paper's Fig. 3 speeds): " + "; ".join(missing)
+                             + ". Every statement above is over the impacts that are.\n")
         lines[2:2] = table
     summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
     sources = [os.path.join(out, "timings.csv")]
