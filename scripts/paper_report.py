@@ -41,8 +41,6 @@ PAPER = {
 
 CHAINS_KEPT = 4000  # contacts per snapshot in the committed force chains (the visible ones)
 CHAINS_SUFFIX = "-chains.csv"  # LABEL-vV.csv is a trace, LABEL-vV-chains.csv its force chains
-# The impacts of the paper's Fig. 3 (m/s), which the paper-scale study runs.
-PAPER_SPEEDS = {"D10": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10], "D5": [1, 2, 3, 6, 7, 8, 10, 11, 12, 15]}
 
 
 def attr(f, name, default=None):
@@ -854,6 +852,9 @@ def main():
     ap.add_argument("--reference", help="also write the small reference copy here")
     ap.add_argument("--blocks", type=int, default=400,
                     help="rows of each reference trace (block means; default 400)")
+    ap.add_argument("--planned", action="append", default=[], metavar="LABEL=V,V,...",
+                    help="the speeds (m/s) the study runs for LABEL (D10 or D5); the report names "
+                         "those not run yet (reproduce-paper passes its lists)")
     ap.add_argument("--traces-only", action="store_true",
                     help="only write the block-mean traces of OUT's HDF5 impacts into --reference "
                          "(what reproduce-paper fits), then stop")
@@ -918,17 +919,14 @@ def main():
                      "on s1, runs whose time steps differ by one part in a million scatter by 2 % in "
                      "depth and 4 % in t_stop (docs/benchmarks.md, session 11), so differences of that "
                      "size here are not resolved.\n")
-        if a.scale == "paper":
-            have = {"D10": {i["v0"] for i in d10}, "D5": {i["v0"] for i in d5}}
-            sizes = {"D10": "D = 10 d_g", "D5": "D = 5 d_g"}
-            missing = [f"{sizes[k]} at {', '.join(f'{v:g}' for v in vs)} m/s"
-                       for k in PAPER_SPEEDS
-                       for vs in [[v for v in PAPER_SPEEDS[k] if v not in have[k]]] if vs]
-            summary["missing_impacts"] = {k: [v for v in PAPER_SPEEDS[k] if v not in have[k]]
-                                          for k in PAPER_SPEEDS}
-            if missing:
-                table.append("Not run yet (the paper's Fig. 3 speeds): " + "; ".join(missing)
-                             + ". Every statement above is over the impacts that are.\n")
+        missing = missing_impacts(a.planned, {"D10": d10, "D5": d5})
+        summary["missing_impacts"] = missing
+        sizes = {"D10": "D = 10 d_g", "D5": "D = 5 d_g"}
+        named = [f"{sizes[k]} at {', '.join(f'{v:g}' for v in vs)} m/s"
+                 for k, vs in missing.items() if vs]
+        if named:
+            table.append("Not run yet (of the study's speeds): " + "; ".join(named)
+                         + ". Every statement above is over the impacts that are.\n")
         lines[2:2] = table
     summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
     sources = [os.path.join(out, "timings.csv")]
@@ -952,6 +950,18 @@ def main():
     print(f"paper_report: {os.path.join(out, 'report.md')} ({len(d10)} + {len(d5)} impacts)")
     if a.reference:
         write_reference(a.reference, out, d10, d5, a.blocks)
+
+
+def missing_impacts(planned, groups):
+    """{label: planned speeds with no impact}, from --planned LABEL=V,V,... (repeatable)."""
+    out = {}
+    for item in planned:
+        label, _, speeds = item.partition("=")
+        if label not in groups or not speeds:
+            raise ValueError(f"--planned {item!r}: expected D10=V,V,... or D5=V,V,...")
+        have = {i["v0"] for i in groups[label]}
+        out[label] = [float(v) for v in speeds.split(",") if float(v) not in have]
+    return out
 
 
 def timing_rows(paths):
@@ -1032,17 +1042,18 @@ def write_traces(ref, d10, d5, blocks):
                 rows.append(",".join(repr(c) for c in cells) + "\n")
             write_if_changed(os.path.join(ref, "traces", f"{label}-v{v0}.csv"), text + "".join(rows))
             if i["snapshots"]:  # the force chains (contacts in the slab, x-z plane), 6 digits
-                with open(os.path.join(ref, "traces", f"{label}-v{v0}{CHAINS_SUFFIX}"), "w") as fh:
-                    fh.write(f"# force chains of {os.path.basename(i['path'])}: the "
-                             f"{CHAINS_KEPT} strongest contacts in the slab through the impact "
-                             "axis at each snapshot time (x, z of the two centres, m; normal "
-                             "force, N)\n")
-                    fh.write("time,ax,az,bx,bz,normal_force\n")
-                    for snap in i["snapshots"]:
-                        keep = np.sort(np.argsort(-snap["fn"], kind="stable")[:CHAINS_KEPT])
-                        for a, b, fn in zip(snap["a"][keep], snap["b"][keep], snap["fn"][keep]):
-                            cells = [snap["time"], a[0], a[2], b[0], b[2], fn]
-                            fh.write(",".join(f"{c:.6g}" for c in cells) + "\n")
+                chain_lines = [f"# force chains of {os.path.basename(i['path'])}: the "
+                               f"{CHAINS_KEPT} strongest contacts in the slab through the impact "
+                               "axis at each snapshot time (x, z of the two centres, m; normal "
+                               "force, N)\n",
+                               "time,ax,az,bx,bz,normal_force\n"]
+                for snap in i["snapshots"]:
+                    keep = np.sort(np.argsort(-snap["fn"], kind="stable")[:CHAINS_KEPT])
+                    for a, b, fn in zip(snap["a"][keep], snap["b"][keep], snap["fn"][keep]):
+                        cells = [snap["time"], a[0], a[2], b[0], b[2], fn]
+                        chain_lines.append(",".join(f"{c:.6g}" for c in cells) + "\n")
+                write_if_changed(os.path.join(ref, "traces", f"{label}-v{v0}{CHAINS_SUFFIX}"),
+                                 "".join(chain_lines))
 
 
 if __name__ == "__main__":

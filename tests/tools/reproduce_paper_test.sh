@@ -28,6 +28,8 @@ for i in s["impacts"]:
     assert math.isfinite(i["depth"]) and i["depth"] > 0 and math.isfinite(i["t_stop"]), i
 b = s["bed"]
 assert 0.5 < b["packing_fraction"] < 0.66 and 3 < b["coordination_mean"] < 7, b
+# Every planned speed ran, and the summary says so (reproduce-paper passes its speed lists).
+assert s["missing_impacts"] == {"D10": [], "D5": []}, s["missing_impacts"]
 for k, v in s["force_coefficients"].items():
     assert math.isfinite(v), (k, v)
 # The predictive test (leave-one-out): six stopping forms scored for each size; the best one's
