@@ -146,5 +146,50 @@ int main(int argc, char** argv) {
                  static_cast<double>(evaluations) / speeds.size(), err_d, err_t);
     }
   }
+
+  // The exact path's own work-precision: its one tolerance is that of the t(z) quadrature
+  // (the depth is a root found to the last bits at any tolerance). Error: max relative t_stop
+  // error over v0 = 1, 2, ..., 10 m/s (the speeds timed) against the same path at 1e-14.
+  const std::vector<double> tolerances = {1e-7, 1e-9, 1e-11, 1e-13};
+  fmt::print(
+      "\n## Exact depth-space path: work-precision of the t(z) quadrature tolerance "
+      "(default {:.0e})\n\n",
+      DepthSpaceOptions{}.time_rel_tol);
+  fmt::print(
+      "Each cell: max relative t_stop error against the same path at 1e-14; integrand "
+      "evaluations per query; µs per query (min of {}).\n\n",
+      repeats);
+  fmt::print("| h | f |");
+  for (double tol : tolerances) fmt::print(" tol {:.0e} |", tol);
+  fmt::print("\n| --- | --- |");
+  for (std::size_t i = 0; i < tolerances.size(); ++i) fmt::print(" --- |");
+  fmt::print("\n");
+  const DepthSpaceSolver reference_path(DepthSpaceOptions{.time_rel_tol = 1e-14});
+  for (auto h : velocity_drag_forms()) {
+    for (auto f : depth_resistance_forms()) {
+      const auto m = paper_like(h, f);
+      const SolveLimits limits{.max_depth = 0.5, .max_time = 2.0};
+      fmt::print("| {} | {} |", h, f);
+      for (double tol : tolerances) {
+        const DepthSpaceSolver path(DepthSpaceOptions{.time_rel_tol = tol});
+        double err_t = 0.0;
+        long evaluations = 0;
+        for (int v0 = 1; v0 <= 10; ++v0) {
+          const auto a = path.solve(m, v0, limits), b = reference_path.solve(m, v0, limits);
+          evaluations += a.evaluations;
+          err_t = std::max(err_t, std::abs(a.time / b.time - 1.0));
+        }
+        int k = 0;
+        const auto seconds = timing(
+            [&] {
+              volatile double sink = path.solve(m, 1.0 + (k++ % 10), limits).time;
+              (void)sink;
+            },
+            repeats);
+        fmt::print(" {:.0e}, {:.1f}, {:.2f} |", err_t, evaluations / 10.0, seconds.min * 1e6);
+      }
+      fmt::print("\n");
+    }
+  }
   return 0;
 }
