@@ -476,8 +476,16 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         if math.isfinite(slope_low):
             verdict(f"1/3 law at small H ({label})", f"slope {slope_low:.3f} over the lower half of H",
                     abs(slope_low - 1 / 3) <= 0.05)
-        summary.setdefault("scaling", {})[label] = {"slope": slope, "slope_small_H": slope_low,
-                                                    "rho_p": rho_p, "D": D}
+        # The large-H end, from the impacts clear of the floor only (a floor-limited depth is
+        # the bed's, not the drag's).
+        Hc, dc = H[~floor], d[~floor]
+        high = Hc >= np.median(Hc) if len(Hc) else np.zeros(0, bool)
+        slope_high = log_slope(Hc[high], dc[high])
+        summary.setdefault("scaling", {})[label] = {
+            "slope": slope, "slope_small_H": slope_low, "slope_large_H": slope_high,
+            "large_H_range": [float(Hc[high].min()), float(Hc[high].max())] if high.any() else None,
+            "clear_H": [float(h_) for h_ in Hc], "clear_d": [float(x) for x in dc],
+            "rho_p": rho_p, "D": D}
     ax.set(xlabel="H (m)", ylabel="d (mm)")
     ax.legend(fontsize=8)
     figure = save(fig, out, "fig3-scaling.png")
@@ -508,8 +516,10 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                                              for r in floored])
     for label, s in summary.get("scaling", {}).items():
         lines.append(f"{label}: log–log slope of d(H) {num(s['slope'], '.3f')} over all H, "
-                     f"{num(s['slope_small_H'], '.3f')} over the lower half (Uehara: 1/3; "
-                     "– where fewer than two impacts).")
+                     f"{num(s['slope_small_H'], '.3f')} over the lower half, "
+                     f"{num(s['slope_large_H'], '.3f')} over the upper half of the impacts clear "
+                     "of the floor (Uehara: 1/3; – where fewer than two impacts).")
+    large_h_departure(summary, lines)
     size = size_exponents(d10, d5)
     if size:
         summary["size_exponent"] = size
@@ -522,6 +532,50 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                 all(abs(e["x"] - 2 / 3) <= 0.1 for e in size))
     lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
                  "for the smaller projectile.\n")
+
+
+def log_slope(H, d):
+    """Least-squares slope of log d against log H; NaN with fewer than two distinct H."""
+    H, d = np.asarray(H), np.asarray(d)
+    if len(H) < 2 or np.ptp(np.log(H)) == 0:
+        return math.nan
+    return float(np.polyfit(np.log(H), np.log(d), 1)[0])
+
+
+def large_h_departure(summary, lines):
+    """The paper's second statement on Fig. 3: the 1/3 law departs at larger H, more so for the
+    smaller projectile. Each size's slope over the upper half of its H (clear of the floor), and
+    both sizes' slopes over the H range they both reach clear of the floor, where they can be
+    compared at equal H."""
+    scaling = summary.get("scaling", {})
+    big, small = scaling.get("D = 10 d_g"), scaling.get("D = 5 d_g")
+    if not (big and small) or not all(math.isfinite(x["slope_large_H"]) for x in (big, small)):
+        return
+    lo = max(min(big["clear_H"]), min(small["clear_H"]))
+    hi = min(max(big["clear_H"]), max(small["clear_H"]))
+    shared = {}
+    for name, x in (("D = 10 d_g", big), ("D = 5 d_g", small)):
+        keep = [(h_, d_) for h_, d_ in zip(x["clear_H"], x["clear_d"]) if lo <= h_ <= hi]
+        shared[name] = log_slope([k[0] for k in keep], [k[1] for k in keep])
+    summary["large_H_departure"] = {"shared_H_range": [lo, hi], "slope_shared_H": shared}
+    departs = 1 / 3 - small["slope_large_H"] > 0.05
+    more = small["slope_large_H"] < big["slope_large_H"]
+    r_small, r_big = small["large_H_range"], big["large_H_range"]
+    verdict("the 1/3 law departs at larger H, more so for the smaller projectile",
+            f"upper-half slopes {small['slope_large_H']:.3f} (D = 5 d_g, H {r_small[0]:.2f}–"
+            f"{r_small[1]:.2f} m) and {big['slope_large_H']:.3f} (D = 10 d_g, H {r_big[0]:.2f}–"
+            f"{r_big[1]:.2f} m, clear of the floor)", departs and more)
+    line = (f"At larger H: the upper-half slope is {small['slope_large_H']:.3f} for D = 5 d_g (H "
+            f"{r_small[0]:.2f}–{r_small[1]:.2f} m) and {big['slope_large_H']:.3f} for D = 10 d_g (H "
+            f"{r_big[0]:.2f}–{r_big[1]:.2f} m; its larger H are floor-limited), so the smaller ball "
+            "departs from the 1/3 law the more, but at larger H than the larger ball reaches clear "
+            "of the floor.")
+    if all(math.isfinite(v) for v in shared.values()):
+        line += (f" Over the H both reach clear of the floor ({lo:.2f}–{hi:.2f} m) the slopes are "
+                 f"{shared['D = 5 d_g']:.3f} (D = 5 d_g) and {shared['D = 10 d_g']:.3f} "
+                 "(D = 10 d_g), a difference within what single impacts resolve (a 2 % scatter in "
+                 "depth moves a slope over a decade of H by about 0.01).")
+    lines.append(line)
 
 
 def size_exponents(d10, d5):

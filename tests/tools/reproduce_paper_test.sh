@@ -30,6 +30,11 @@ b = s["bed"]
 assert 0.5 < b["packing_fraction"] < 0.66 and 3 < b["coordination_mean"] < 7, b
 # Every planned speed ran, and the summary says so (reproduce-paper passes its speed lists).
 assert s["missing_impacts"] == {"D10": [], "D5": []}, s["missing_impacts"]
+# Fig. 3's large-H end: each size's upper-half slope (clear of the floor) and the comparison.
+for label in ("D = 10 d_g", "D = 5 d_g"):
+    assert math.isfinite(s["scaling"][label]["slope_large_H"]), s["scaling"][label]
+lo, hi = s["large_H_departure"]["shared_H_range"]
+assert 0 < lo < hi, s["large_H_departure"]
 for k, v in s["force_coefficients"].items():
     assert math.isfinite(v), (k, v)
 # The predictive test (leave-one-out): six stopping forms scored for each size; the best one's
@@ -43,6 +48,8 @@ for label in ("D10", "D5"):
                for f in h["forms"].values()), h
 PY
 grep -q "Predictive test (D10, leave-one-out over 4 speeds)" "$report" || fail "report lacks the D10 hold-out table"
+grep -q "| the 1/3 law departs at larger H, more so for the smaller projectile |" "$report" ||
+  fail "report lacks the large-H verdict"
 [ "$(tail -n +2 "$out/r/fit/D10-holdout.csv" | wc -l)" = 24 ] || fail "D10-holdout.csv: expected 6 forms x 4 speeds"
 [ "$(ls "$out/ref/traces" | grep -vc -- -chains)" = 7 ] || fail "reference traces"
 [ -s "$out/ref/traces/D10-v2-chains.csv" ] || fail "no force chains in the reference copy"
