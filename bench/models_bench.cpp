@@ -51,6 +51,18 @@ Timing timing(Fn&& fn, int repeats) {
   return {t.front(), n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2])};
 }
 
+// Time per exact query (depth and t_stop), v0 cycling 1, 2, ..., 10 m/s.
+Timing exact_query_timing(const DepthSpaceSolver& path, const PonceletModel& m,
+                          const SolveLimits& limits, int repeats) {
+  int k = 0;
+  return timing(
+      [&] {
+        volatile double sink = path.solve(m, 1.0 + (k++ % 10), limits).time;
+        (void)sink;
+      },
+      repeats);
+}
+
 PonceletModel paper_like(std::string_view h_form, std::string_view f_form) {
   auto h = make_velocity_drag(h_form);
   if (h_form == "constant") h->set_parameter("h", 0.6);
@@ -134,13 +146,7 @@ int main(int argc, char** argv) {
         err_d = std::max(err_d, std::abs(b.depth / a.depth - 1.0));
         err_t = std::max(err_t, std::abs(b.time / a.time - 1.0));
       }
-      int k = 0;
-      const auto seconds = timing(
-          [&] {
-            volatile double sink = exact.solve(m, 1.0 + (k++ % 10), limits).depth;
-            (void)sink;
-          },
-          repeats);
+      const auto seconds = exact_query_timing(exact, m, limits, repeats);
       fmt::print("| {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.1e}, {:.1e} |\n", h, f,
                  seconds.min * 1e6, seconds.median * 1e6,
                  static_cast<double>(evaluations) / speeds.size(), err_d, err_t);
@@ -179,13 +185,7 @@ int main(int argc, char** argv) {
           evaluations += a.evaluations;
           err_t = std::max(err_t, std::abs(a.time / b.time - 1.0));
         }
-        int k = 0;
-        const auto seconds = timing(
-            [&] {
-              volatile double sink = path.solve(m, 1.0 + (k++ % 10), limits).time;
-              (void)sink;
-            },
-            repeats);
+        const auto seconds = exact_query_timing(path, m, limits, repeats);
         fmt::print(" {:.0e}, {:.1f}, {:.2f} |", err_t, evaluations / 10.0, seconds.min * 1e6);
       }
       fmt::print("\n");
