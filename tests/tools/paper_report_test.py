@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""scripts/paper_report.py's Fig. 3 verdict on the paper's "the 1/3 law departs at larger H, more
+so for the smaller projectile", on synthetic depths whose slopes are known: log_slope recovers a
+power law's exponent, and large_h_departure agrees only when the smaller ball's upper-half slope
+falls clearly below 1/3 and below the larger ball's. Exits non-zero on a failure."""
+
+import math
+import os
+import sys
+
+import numpy as np
+
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(root, "scripts"))
+import paper_report as pr  # noqa: E402
+
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+
+
+# log_slope: the exponent of an exact power law, NaN with fewer than two distinct H.
+H = np.geomspace(0.05, 10.0, 7)
+check(abs(pr.log_slope(H, 0.02 * H ** 0.3) - 0.3) < 1e-12, "log_slope of H^0.3")
+check(math.isnan(pr.log_slope([1.0], [0.01])), "log_slope of one point")
+check(math.isnan(pr.log_slope([1.0, 1.0], [0.01, 0.02])), "log_slope of one H twice")
+
+
+def size(Hs, d):
+    """A 'scaling' entry as fig3_scaling writes it, all impacts clear of the floor."""
+    Hs, d = np.asarray(Hs), np.asarray(d)
+    high = Hs >= np.median(Hs)
+    return {"slope_large_H": pr.log_slope(Hs[high], d[high]),
+            "large_H_range": [float(Hs[high].min()), float(Hs[high].max())],
+            "clear_H": list(map(float, Hs)), "clear_d": list(map(float, d))}
+
+
+def bent(Hs, knee, late):
+    """H^(1/3) up to the knee, H^late beyond it (continuous)."""
+    Hs = np.asarray(Hs)
+    return np.where(Hs <= knee, Hs ** (1 / 3), knee ** (1 / 3) * (Hs / knee) ** late) * 0.02
+
+
+def verdict_of(big, small):
+    pr.VERDICTS.clear()
+    summary, lines = {"scaling": {"D = 10 d_g": big, "D = 5 d_g": small}}, []
+    pr.large_h_departure(summary, lines)
+    rows = [v for v in pr.VERDICTS if v[0].startswith("the 1/3 law departs")]
+    return (rows[0][2] if rows else None), summary, lines
+
+
+H10 = np.geomspace(0.07, 2.6, 7)   # the larger ball: clear of the floor only up to 2.6 m
+H5 = np.geomspace(0.06, 11.5, 10)  # the smaller one reaches 11.5 m
+
+# The paper's picture: the smaller ball bends to H^0.2 beyond 3 m, the larger keeps 1/3.
+v, summary, lines = verdict_of(size(H10, 0.03 * H10 ** (1 / 3)), size(H5, bent(H5, 3.0, 0.2)))
+check(v == "agrees", f"bent D5, straight D10: {v}")
+lo, hi = summary["large_H_departure"]["shared_H_range"]
+check(abs(lo - 0.07) < 1e-12 and abs(hi - H10.max()) < 1e-12, f"shared range {lo}, {hi}")
+shared = summary["large_H_departure"]["slope_shared_H"]
+check(all(abs(s - 1 / 3) < 1e-12 for s in shared.values()), f"shared slopes {shared}")
+check(lines and "0.07–2.60 m" in lines[0], f"text: {lines}")
+
+# No departure: both follow the 1/3 law everywhere.
+v, _, _ = verdict_of(size(H10, 0.03 * H10 ** (1 / 3)), size(H5, 0.02 * H5 ** (1 / 3)))
+check(v == "differs", f"both straight: {v}")
+
+# The larger ball departs more than the smaller: not the paper's statement.
+v, _, _ = verdict_of(size(H10, bent(H10, 0.3, 0.05)), size(H5, bent(H5, 1.0, 0.2)))
+check(v == "differs", f"D10 bends more: {v}")
+
+# A size without two impacts in its upper half: no verdict at all, and no crash.
+one = size([1.0, 2.0], [0.02, 0.025])
+one["slope_large_H"] = math.nan
+v, summary, _ = verdict_of(one, size(H5, bent(H5, 3.0, 0.2)))
+check(v is None and "large_H_departure" not in summary, f"undetermined slope: {v}")
+
+if failures:
+    print("paper_report_test: FAILED\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print("paper_report_test: ok")
