@@ -9,16 +9,8 @@ import subprocess
 import sys
 import tempfile
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(root, "scripts"))
-import paper_report as pr  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
+from script_checks import ROOT as root, check, finish
+import paper_report as pr  # noqa: E402  (script_checks puts scripts/ on the path)
 
 
 # mark_floor itself: clearance = height - depth; at_floor below FLOOR_GRAINS diameters.
@@ -79,7 +71,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run(results, clear, floored)
     check(r.returncode == 0 and r.stdout.split() == [clear, floored], f"no bed: {r.stdout!r}")
 
-for f in failures:
-    print("FAIL:", f, file=sys.stderr)
-print(f"floor_clearance_test: {len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+finish("floor_clearance_test")

@@ -5,21 +5,11 @@ power law's exponent, and large_h_departure agrees only when the smaller ball's 
 falls clearly below 1/3 and below the larger ball's. Exits non-zero on a failure."""
 
 import math
-import os
-import sys
 
 import numpy as np
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(root, "scripts"))
-import paper_report as pr  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
+from script_checks import check, finish
+import paper_report as pr  # noqa: E402  (script_checks puts scripts/ on the path)
 
 
 # log_slope: the exponent of an exact power law, NaN with fewer than two distinct H.
@@ -78,7 +68,4 @@ one["slope_large_H"] = math.nan
 v, summary, _ = verdict_of(one, size(H5, bent(H5, 3.0, 0.2)))
 check(v is None and "large_H_departure" not in summary, f"undetermined slope: {v}")
 
-if failures:
-    print("paper_report_test: FAILED\n  " + "\n  ".join(failures))
-    sys.exit(1)
-print("paper_report_test: ok")
+finish("paper_report_test")
