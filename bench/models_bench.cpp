@@ -175,15 +175,18 @@ int main(int argc, char** argv) {
     for (auto f : depth_resistance_forms()) {
       const auto m = paper_like(h, f);
       const SolveLimits limits{.max_depth = 0.5, .max_time = 2.0};
+      std::vector<double> reference_time;  // at v0 = 1, 2, ..., 10 m/s
+      for (int v0 = 1; v0 <= 10; ++v0)
+        reference_time.push_back(reference_path.solve(m, v0, limits).time);
       fmt::print("| {} | {} |", h, f);
       for (double tol : tolerances) {
         const DepthSpaceSolver path(DepthSpaceOptions{.time_rel_tol = tol});
         double err_t = 0.0;
         long evaluations = 0;
         for (int v0 = 1; v0 <= 10; ++v0) {
-          const auto a = path.solve(m, v0, limits), b = reference_path.solve(m, v0, limits);
+          const auto a = path.solve(m, v0, limits);
           evaluations += a.evaluations;
-          err_t = std::max(err_t, std::abs(a.time / b.time - 1.0));
+          err_t = std::max(err_t, std::abs(a.time / reference_time[v0 - 1] - 1.0));
         }
         const auto seconds = exact_query_timing(path, m, limits, repeats);
         fmt::print(" {:.0e}, {:.1f}, {:.2f} |", err_t, evaluations / 10.0, seconds.min * 1e6);

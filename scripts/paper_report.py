@@ -451,7 +451,7 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         lines.append("*(no impacts yet)*\n")
         return
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    rows = []
+    rows, clear_of_floor = [], {}  # label -> (H, d) of the impacts clear of the floor
     for group, label, mark in ((d10, "D = 10 d_g", "o"), (d5, "D = 5 d_g", "D")):
         if not group:
             continue
@@ -467,9 +467,9 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         Hs = np.geomspace(H.min() * 0.8, H.max() * 1.2, 50)
         ax.loglog(Hs, uehara(mu, rho_p, rho_g, D, Hs) * 1e3, "--", color=line.get_color(),
                   label=f"Uehara, {label}")
-        slope = float(np.polyfit(np.log(H), np.log(d), 1)[0]) if len(H) > 1 else math.nan
+        slope = log_slope(H, d)
         low = H <= np.median(H)
-        slope_low = float(np.polyfit(np.log(H[low]), np.log(d[low]), 1)[0]) if low.sum() > 1 else math.nan
+        slope_low = log_slope(H[low], d[low])
         for i, h_ in zip(group, H):
             rows.append((label, i["v0"], h_, i["depth"], float(uehara(mu, rho_p, rho_g, D, h_)),
                          i["clearance"], i["at_floor"]))
@@ -478,13 +478,9 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                     abs(slope_low - 1 / 3) <= 0.05)
         # The large-H end, from the impacts clear of the floor only (a floor-limited depth is
         # the bed's, not the drag's).
-        Hc, dc = H[~floor], d[~floor]
-        high = Hc >= np.median(Hc) if len(Hc) else np.zeros(0, bool)
-        slope_high = log_slope(Hc[high], dc[high])
+        clear_of_floor[label] = (H[~floor], d[~floor])
         summary.setdefault("scaling", {})[label] = {
-            "slope": slope, "slope_small_H": slope_low, "slope_large_H": slope_high,
-            "large_H_range": [float(Hc[high].min()), float(Hc[high].max())] if high.any() else None,
-            "clear_H": [float(h_) for h_ in Hc], "clear_d": [float(x) for x in dc],
+            "slope": slope, "slope_small_H": slope_low, **upper_half_slope(*clear_of_floor[label]),
             "rho_p": rho_p, "D": D}
     ax.set(xlabel="H (m)", ylabel="d (mm)")
     ax.legend(fontsize=8)
@@ -519,7 +515,7 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                      f"{num(s['slope_small_H'], '.3f')} over the lower half, "
                      f"{num(s['slope_large_H'], '.3f')} over the upper half of the impacts clear "
                      "of the floor (Uehara: 1/3; – where fewer than two impacts).")
-    large_h_departure(summary, lines)
+    large_h_departure(summary, clear_of_floor, lines)
     size = size_exponents(d10, d5)
     if size:
         summary["size_exponent"] = size
@@ -542,34 +538,48 @@ def log_slope(H, d):
     return float(np.polyfit(np.log(H), np.log(d), 1)[0])
 
 
-def large_h_departure(summary, lines):
+def upper_half_slope(H, d):
+    """The log-log slope of d(H) over the upper half of H, and that half's H range (None with
+    no impacts), as the summary's slope_large_H and large_H_range."""
+    H, d = np.asarray(H), np.asarray(d)
+    if not len(H):
+        return {"slope_large_H": math.nan, "large_H_range": None}
+    high = H >= np.median(H)
+    return {"slope_large_H": log_slope(H[high], d[high]),
+            "large_H_range": [float(H[high].min()), float(H[high].max())]}
+
+
+def large_h_departure(summary, clear, lines):
     """The paper's second statement on Fig. 3: the 1/3 law departs at larger H, more so for the
-    smaller projectile. Each size's slope over the upper half of its H (clear of the floor), and
-    both sizes' slopes over the H range they both reach clear of the floor, where they can be
-    compared at equal H."""
+    smaller projectile. Each size's slope over the upper half of its H (clear of the floor, from
+    summary["scaling"]), and both sizes' slopes over the H range they both reach clear of the
+    floor (clear: label -> (H, d) of those impacts), where they can be compared at equal H."""
     scaling = summary.get("scaling", {})
-    big, small = scaling.get("D = 10 d_g"), scaling.get("D = 5 d_g")
-    if not (big and small) or not all(math.isfinite(x["slope_large_H"]) for x in (big, small)):
+    labels = ("D = 10 d_g", "D = 5 d_g")
+    if not all(k in scaling and k in clear and math.isfinite(scaling[k]["slope_large_H"])
+               for k in labels):
         return
-    lo = max(min(big["clear_H"]), min(small["clear_H"]))
-    hi = min(max(big["clear_H"]), max(small["clear_H"]))
+    big, small = (scaling[k] for k in labels)
+    lo = max(float(np.min(clear[k][0])) for k in labels)
+    hi = min(float(np.max(clear[k][0])) for k in labels)
     shared = {}
-    for name, x in (("D = 10 d_g", big), ("D = 5 d_g", small)):
-        keep = [(h_, d_) for h_, d_ in zip(x["clear_H"], x["clear_d"]) if lo <= h_ <= hi]
-        shared[name] = log_slope([k[0] for k in keep], [k[1] for k in keep])
+    for k in labels:
+        H, d = (np.asarray(x) for x in clear[k])
+        keep = (H >= lo) & (H <= hi)
+        shared[k] = log_slope(H[keep], d[keep])
     summary["large_H_departure"] = {"shared_H_range": [lo, hi], "slope_shared_H": shared}
     departs = 1 / 3 - small["slope_large_H"] > 0.05
     more = small["slope_large_H"] < big["slope_large_H"]
-    r_small, r_big = small["large_H_range"], big["large_H_range"]
+    slope_s, slope_b = f"{small['slope_large_H']:.3f}", f"{big['slope_large_H']:.3f}"
+    range_s, range_b = (f"H {r[0]:.2f}–{r[1]:.2f} m" for r in (small["large_H_range"],
+                                                               big["large_H_range"]))
     verdict("the 1/3 law departs at larger H, more so for the smaller projectile",
-            f"upper-half slopes {small['slope_large_H']:.3f} (D = 5 d_g, H {r_small[0]:.2f}–"
-            f"{r_small[1]:.2f} m) and {big['slope_large_H']:.3f} (D = 10 d_g, H {r_big[0]:.2f}–"
-            f"{r_big[1]:.2f} m, clear of the floor)", departs and more)
-    line = (f"At larger H: the upper-half slope is {small['slope_large_H']:.3f} for D = 5 d_g (H "
-            f"{r_small[0]:.2f}–{r_small[1]:.2f} m) and {big['slope_large_H']:.3f} for D = 10 d_g (H "
-            f"{r_big[0]:.2f}–{r_big[1]:.2f} m; its larger H are floor-limited), so the smaller ball "
-            "departs from the 1/3 law the more, but at larger H than the larger ball reaches clear "
-            "of the floor.")
+            f"upper-half slopes {slope_s} (D = 5 d_g, {range_s}) and {slope_b} (D = 10 d_g, "
+            f"{range_b}, clear of the floor)", departs and more)
+    line = (f"At larger H: the upper-half slope is {slope_s} for D = 5 d_g ({range_s}) and "
+            f"{slope_b} for D = 10 d_g ({range_b}; its larger H are floor-limited), so the smaller "
+            "ball departs from the 1/3 law the more, but at larger H than the larger ball reaches "
+            "clear of the floor.")
     if all(math.isfinite(v) for v in shared.values()):
         line += (f" Over the H both reach clear of the floor ({lo:.2f}–{hi:.2f} m) the slopes are "
                  f"{shared['D = 5 d_g']:.3f} (D = 5 d_g) and {shared['D = 10 d_g']:.3f} "

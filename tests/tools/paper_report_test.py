@@ -20,12 +20,9 @@ check(math.isnan(pr.log_slope([1.0, 1.0], [0.01, 0.02])), "log_slope of one H tw
 
 
 def size(Hs, d):
-    """A 'scaling' entry as fig3_scaling writes it, all impacts clear of the floor."""
-    Hs, d = np.asarray(Hs), np.asarray(d)
-    high = Hs >= np.median(Hs)
-    return {"slope_large_H": pr.log_slope(Hs[high], d[high]),
-            "large_H_range": [float(Hs[high].min()), float(Hs[high].max())],
-            "clear_H": list(map(float, Hs)), "clear_d": list(map(float, d))}
+    """A size's impacts, all clear of the floor: its 'scaling' entry as fig3_scaling writes it,
+    and its (H, d)."""
+    return pr.upper_half_slope(Hs, d), (np.asarray(Hs), np.asarray(d))
 
 
 def bent(Hs, knee, late):
@@ -36,8 +33,9 @@ def bent(Hs, knee, late):
 
 def verdict_of(big, small):
     pr.VERDICTS.clear()
-    summary, lines = {"scaling": {"D = 10 d_g": big, "D = 5 d_g": small}}, []
-    pr.large_h_departure(summary, lines)
+    summary = {"scaling": {"D = 10 d_g": big[0], "D = 5 d_g": small[0]}}
+    lines = []
+    pr.large_h_departure(summary, {"D = 10 d_g": big[1], "D = 5 d_g": small[1]}, lines)
     rows = [v for v in pr.VERDICTS if v[0].startswith("the 1/3 law departs")]
     return (rows[0][2] if rows else None), summary, lines
 
@@ -64,7 +62,7 @@ check(v == "differs", f"D10 bends more: {v}")
 
 # A size without two impacts in its upper half: no verdict at all, and no crash.
 one = size([1.0, 2.0], [0.02, 0.025])
-one["slope_large_H"] = math.nan
+one[0]["slope_large_H"] = math.nan
 v, summary, _ = verdict_of(one, size(H5, bent(H5, 3.0, 0.2)))
 check(v is None and "large_H_departure" not in summary, f"undetermined slope: {v}")
 
