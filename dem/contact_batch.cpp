@@ -41,13 +41,14 @@ template <bool Friction, bool DampingInSpring>
       const double vtx = vrx - nx * vn, vty = vry - ny * vn, vtz = vrz - nz * vn;
       double sx = b.sx[i], sy = b.sy[i], sz = b.sz[i];
       const double sn = sx * nx + sy * ny + sz * nz;
-      {  // rotate into the tangent plane, keeping the length (where sn ≠ 0)
+      {  // into the tangent plane, length kept (where sn ≠ 0); dropped if none is left
         const double before = sx * sx + sy * sy + sz * sz;
+        const double left = before - sn * sn;
         const double px = sx - nx * sn, py = sy - ny * sn, pz = sz - nz * sn;
         const double eps = sn * sn / before;
         const double series = 1.0 + eps * (0.5 + 0.375 * eps);
-        const double exact = std::sqrt(before / (before - sn * sn));
-        const double scale = eps < 1e-4 ? series : exact;
+        const double exact = std::sqrt(before / left);
+        const double scale = left > 1e-20 * before ? (eps < 1e-4 ? series : exact) : 0.0;
         const bool turn = sn != 0.0;
         sx = turn ? px * scale : sx;
         sy = turn ? py * scale : sy;

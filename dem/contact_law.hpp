@@ -71,10 +71,16 @@ inline ContactForce hertz_mindlin(const ContactConstants& c, const Vec3& n, doub
     // Projecting out the normal part shortens s from |s|² to |s|² − sn²; restore the length.
     // The normal turns by ~1e-4 rad per step, so ε = sn²/|s|² is ~1e-8 and the series
     // 1/√(1 − ε) = 1 + ε/2 + 3ε²/8 is exact to rounding; the square root is used otherwise.
+    // A spring with no length left in the tangent plane (|s|² − sn² below 1e-20 |s|², that is
+    // within rounding of 0: a head-on contact whose only "slip" was rounding along n) has no
+    // direction to keep and is dropped, where the rescaling would multiply 0 by ∞.
     const double before = norm2(shear);
+    const double left = before - sn * sn;
     shear -= n * sn;
     const double eps = sn * sn / before;
-    shear *= eps < 1e-4 ? 1.0 + eps * (0.5 + 0.375 * eps) : std::sqrt(before / (before - sn * sn));
+    shear *= left > 1e-20 * before
+                 ? (eps < 1e-4 ? 1.0 + eps * (0.5 + 0.375 * eps) : std::sqrt(before / left))
+                 : 0.0;
   }
   shear += vt * dt;
   const double kt = c.kt * r;

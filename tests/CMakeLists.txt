@@ -118,3 +118,7 @@ set_tests_properties(BenchHelp.impact_bench_rejects_unknown_case PROPERTIES LABE
 add_test(NAME BenchHelp.dem_bench_rejects_missing_bed COMMAND $<TARGET_FILE:dem_bench> /nonexistent/bed.txt)
 set_tests_properties(BenchHelp.dem_bench_rejects_missing_bed PROPERTIES LABELS unit TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "bed: File does not exist: /nonexistent/bed.txt")
+
+# scripts/bed_motion.py (could the bed sleep?) on a synthetic snapshot of known motion (under a second).
+add_test(NAME BedMotion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bed_motion_test.py)
+set_tests_properties(BedMotion PROPERTIES LABELS tools TIMEOUT 60)

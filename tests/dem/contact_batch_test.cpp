@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -36,10 +37,11 @@ std::vector<Case> random_cases(std::size_t n, unsigned seed) {
     k.dv = Vec3{u(rng), u(rng), u(rng)} * (i % 5 == 0 ? 0.0 : 2.0);
     k.wa = Vec3{u(rng), u(rng), u(rng)} * 300.0;
     k.wb = Vec3{u(rng), u(rng), u(rng)} * 300.0;
-    // Springs: none, lying in the tangent plane, or with a normal part (the rotation branch,
-    // small and large), sized so that both sticking and sliding occur.
+    // Springs: none, lying in the tangent plane, with a normal part (the rotation branch,
+    // small and large), or along the normal alone (nothing left to rotate: dropped), sized so
+    // that both sticking and sliding occur.
     const double s = 1e-7 * pos(rng);
-    switch (i % 4) {
+    switch (i % 5) {
       case 0:
         k.shear = {};
         break;
@@ -49,8 +51,11 @@ std::vector<Case> random_cases(std::size_t n, unsigned seed) {
       case 2:
         k.shear = Vec3{u(rng), u(rng), u(rng)} * s;
         break;
-      default:
+      case 3:
         k.shear = (cross(k.d, Vec3{0, 0, 1}) * (1.0 / len) + k.d * (1e-3 / len)) * s;
+        break;
+      default:
+        k.shear = k.d * (s / len);
     }
     k.c = {.kn = 1e10 * (0.5 + pos(rng)),
            .eta = 30.0 * pos(rng),
@@ -76,9 +81,11 @@ std::uint64_t bits(double x) {
   return std::bit_cast<std::uint64_t>(x);
 }
 
+// The same bits, and finite (two NaNs of one payload would compare equal here).
 void expect_same(const char* what, double batch, double reference, std::size_t i) {
   EXPECT_EQ(bits(batch), bits(reference))
       << what << " of contact " << i << ": " << batch << " against " << reference;
+  EXPECT_TRUE(std::isfinite(reference)) << what << " of contact " << i << ": " << reference;
 }
 
 void check(bool friction, bool lammps) {

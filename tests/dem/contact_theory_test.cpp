@@ -214,6 +214,29 @@ TEST_P(Restitution, ReboundMatchesTheRequestedCoefficient) {
   EXPECT_NEAR(c.restitution / rc.e, 1.0, 0.01) << "e = " << rc.e << ", v = " << rc.speed;
 }
 
+TEST(Restitution, AHeadOnFrictionalCollisionUnderGravityStaysFiniteAndRebounds) {
+  // Two frictional spheres head on along x while gravity pulls both down alike: their relative
+  // tangential speed is rounding only, so the spring grows along the normal; rotating it into
+  // the tangent plane once rescaled 0 by ∞ and the run stopped with a non-finite velocity.
+  MaterialTable mt({glass(0.99, 0.45)});
+  const double radius = 1.6e-3, speed = 1.0;
+  EngineSettings s = no_gravity(0.0, speed);
+  s.gravity = {0.0, 0.0, -9.81};
+  Engine e(mt, {},
+           {{{0, 0, 0}, {0.5 * speed, 0, 0}, {}, radius, 0},
+            {{2 * radius + 1e-6, 0, 0}, {-0.5 * speed, 0, 0}, {}, radius, 0}},
+           s);
+  const Collision c = collide(
+      e, [&](const Engine& en) { return 2 * radius - norm(en.position(1) - en.position(0)); },
+      [](const Engine& en) { return norm(en.contact_force(0)); }, speed,
+      [](const Engine& en) { return en.velocity(1).x - en.velocity(0).x; });
+  EXPECT_NEAR(c.restitution / 0.99, 1.0, 0.01);
+  for (std::uint32_t id : {0u, 1u}) {
+    EXPECT_TRUE(std::isfinite(norm(e.velocity(id))) && std::isfinite(norm(e.spin(id))));
+    EXPECT_LT(norm(e.spin(id)), 1e-6) << "a head-on contact exerts no torque";
+  }
+}
+
 TEST(AdaptiveStep, RestitutionIsKeptAndTheStepReturnsToTheCapInFreeFlight) {
   // e = 0.9 against the floor at 2 m/s, no gravity: the step shortens for the contact and grows
   // back, 2% per step at most, to 0.2 T_R once the sphere has left the wall's reach.
