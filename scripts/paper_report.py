@@ -479,6 +479,12 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
         # The large-H end, from the impacts clear of the floor only (a floor-limited depth is
         # the bed's, not the drag's).
         clear_of_floor[label] = (H[~floor], d[~floor])
+        upper = upper_half_fit(*clear_of_floor[label])
+        if upper and math.isfinite(upper["slope"]):  # the large-H verdict's fit, over its H
+            Hf = np.geomspace(*upper["range"], 20)
+            ax.loglog(Hf, np.exp(upper["intercept"]) * Hf ** upper["slope"] * 1e3, "-",
+                      color=line.get_color(), lw=1,
+                      label=f"{label}: upper-half fit, slope {upper['slope']:.3f}")
         summary.setdefault("scaling", {})[label] = {
             "slope": slope, "slope_small_H": slope_low, **upper_half_slope(*clear_of_floor[label]),
             "rho_p": rho_p, "D": D}
@@ -538,15 +544,27 @@ def log_slope(H, d):
     return float(np.polyfit(np.log(H), np.log(d), 1)[0])
 
 
-def upper_half_slope(H, d):
-    """The log-log slope of d(H) over the upper half of H, and that half's H range (None with
-    no impacts), as the summary's slope_large_H and large_H_range."""
+def upper_half_fit(H, d):
+    """The power law d = e^intercept H^slope fitted (log-log least squares) over the upper half
+    of H, with that half's H range (slope and intercept NaN with fewer than two distinct H
+    there); None with no impacts."""
     H, d = np.asarray(H), np.asarray(d)
     if not len(H):
-        return {"slope_large_H": math.nan, "large_H_range": None}
+        return None
     high = H >= np.median(H)
-    return {"slope_large_H": log_slope(H[high], d[high]),
-            "large_H_range": [float(H[high].min()), float(H[high].max())]}
+    slope = log_slope(H[high], d[high])
+    intercept = (float(np.mean(np.log(d[high])) - slope * np.mean(np.log(H[high])))
+                 if math.isfinite(slope) else math.nan)
+    return {"slope": slope, "intercept": intercept,
+            "range": [float(H[high].min()), float(H[high].max())]}
+
+
+def upper_half_slope(H, d):
+    """upper_half_fit's slope and H range (NaN and None with no impacts), as the summary's
+    slope_large_H and large_H_range."""
+    fit = upper_half_fit(H, d)
+    return {"slope_large_H": fit["slope"] if fit else math.nan,
+            "large_H_range": fit["range"] if fit else None}
 
 
 def large_h_departure(summary, clear, lines):

@@ -18,6 +18,18 @@ check(abs(pr.log_slope(H, 0.02 * H ** 0.3) - 0.3) < 1e-12, "log_slope of H^0.3")
 check(math.isnan(pr.log_slope([1.0], [0.01])), "log_slope of one point")
 check(math.isnan(pr.log_slope([1.0, 1.0], [0.01, 0.02])), "log_slope of one H twice")
 
+# upper_half_fit: the power law over the upper half of H (the line Fig. 3 draws), whatever the
+# lower half does; NaN slope with one H there, None with no impacts.
+lower, upper = np.geomspace(0.05, 1.0, 4), np.geomspace(1.5, 10.0, 4)
+fit = pr.upper_half_fit(np.r_[lower, upper], np.r_[0.02 * lower ** 0.33, 0.03 * upper ** 0.2])
+check(fit is not None and abs(fit["slope"] - 0.2) < 1e-12
+      and abs(math.exp(fit["intercept"]) - 0.03) < 1e-14
+      and fit["range"] == [float(upper[0]), float(upper[-1])], f"upper_half_fit: {fit}")
+one = pr.upper_half_fit([1.0, 2.0], [0.01, 0.02])
+check(one is not None and math.isnan(one["slope"]) and one["range"] == [2.0, 2.0],
+      f"upper_half_fit with one H in the upper half: {one}")
+check(pr.upper_half_fit([], []) is None, "upper_half_fit of no impacts")
+
 
 def size(Hs, d):
     """A size's impacts, all clear of the floor: its 'scaling' entry as fig3_scaling writes it,
