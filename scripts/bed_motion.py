@@ -111,5 +111,6 @@ def main():
                       f"{row['ratio_median']:.2g} | {row['ratio_p90']:.2g} | "
                       f"{100 * row['quiet']:.0f} % |")
 
+
 if __name__ == "__main__":
     main()
