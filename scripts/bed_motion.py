@@ -17,6 +17,8 @@ import tomllib
 import h5py
 import numpy as np
 
+import paper_report as pr  # the scene's bed material and attribute decoding, shared
+
 
 def fail(msg):
     print(f"bed_motion: {msg}", file=sys.stderr)
@@ -35,8 +37,7 @@ def shell_edges(text):
 
 def bed_density(scene_toml, path):
     try:
-        scene = tomllib.loads(scene_toml)
-        return float(scene["materials"][scene["bed"]["material"]]["density"])
+        return float(pr.bed_material(scene_toml)["density"])
     except (tomllib.TOMLDecodeError, KeyError, TypeError, ValueError):
         fail(f"{path}: attribute 'scene' names no bed material with a density; "
              "expected an impact file written by dem_run from a bed scene")
@@ -87,8 +88,7 @@ def main():
         if "snapshots" not in f or len(f["snapshots"]) == 0:
             fail(f"{a.file}: no /snapshots; run the impact with --set 'output.snapshots=[t1,t2]'")
         g = float(f.attrs.get("g", 9.81))
-        scene = f.attrs.get("scene", b"")
-        rho = bed_density(scene.decode() if isinstance(scene, bytes) else str(scene), a.file)
+        rho = bed_density(str(pr.attr(f, "scene", "")), a.file)
         surface = float(f.attrs.get("bed_height", np.nan))
         if not np.isfinite(surface):
             fail(f"{a.file}: no attribute 'bed_height'; expected an impact into a bed")

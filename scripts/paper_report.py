@@ -227,12 +227,18 @@ def mark_floor(impacts, bed_height, d_g):
         i["at_floor"] = i["clearance"] is not None and i["clearance"] < FLOOR_GRAINS * d_g
 
 
+def bed_material(scene_text):
+    """The bed's material table from the scene TOML stored in the files; raises KeyError,
+    TypeError or tomllib.TOMLDecodeError when the scene names no such material."""
+    scene = tomllib.loads(scene_text)
+    return scene["materials"][scene["bed"]["material"]]
+
+
 def grain_material(scene_text):
-    """Density and friction of the bed's grains from the scene TOML stored in the files."""
+    """Density and friction of the bed's grains, or the paper's glass (1520 kg/m³, μ = 0.45)
+    when the scene has none."""
     try:
-        scene = tomllib.loads(scene_text)
-        name = scene["bed"]["material"]
-        m = scene["materials"][name]
+        m = bed_material(scene_text)
         return float(m["density"]), float(m["friction"])
     except (KeyError, tomllib.TOMLDecodeError, TypeError):
         return 1520.0, 0.45
@@ -486,7 +492,7 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                       color=line.get_color(), lw=1,
                       label=f"{label}: upper-half fit, slope {upper['slope']:.3f}")
         summary.setdefault("scaling", {})[label] = {
-            "slope": slope, "slope_small_H": slope_low, **upper_half_slope(*clear_of_floor[label]),
+            "slope": slope, "slope_small_H": slope_low, **large_h_fields(upper),
             "rho_p": rho_p, "D": D}
     ax.set(xlabel="H (m)", ylabel="d (mm)")
     ax.legend(fontsize=8)
@@ -559,12 +565,16 @@ def upper_half_fit(H, d):
             "range": [float(H[high].min()), float(H[high].max())]}
 
 
-def upper_half_slope(H, d):
-    """upper_half_fit's slope and H range (NaN and None with no impacts), as the summary's
+def large_h_fields(fit):
+    """An upper_half_fit's slope and H range (NaN and None for no fit), as the summary's
     slope_large_H and large_H_range."""
-    fit = upper_half_fit(H, d)
     return {"slope_large_H": fit["slope"] if fit else math.nan,
             "large_H_range": fit["range"] if fit else None}
+
+
+def upper_half_slope(H, d):
+    """large_h_fields of the upper-half fit of (H, d)."""
+    return large_h_fields(upper_half_fit(H, d))
 
 
 def large_h_departure(summary, clear, lines):
