@@ -127,24 +127,34 @@ double surface_decayed_integral(double f_inf, double lambda, double a, double le
 // The depth-space solver evaluates the integral many times with one end fixed (u(z) forward
 // from a region's start, and backward from its stop), so the erf term of that end and the part
 // of the exponential factor that depends on it repeat their arguments from call to call (the
-// caller says which end, FixedEnd). A one-entry memo per
-// term, keyed by the function and its exact argument: a hit returns the very bits the call
-// would, so results do not depend on the order of calls; thread_local, so that a const form
-// shared by threads stays safe.
+// caller says which end, FixedEnd). A one-entry memo per fixed end, keyed by the function and
+// its exact argument: a hit returns the very bits the call would, so results do not depend on
+// the order of calls. One memo per role, not per end of the interval: the stopping-time
+// quadrature alternates forward and backward calls (the pair of nodes either side of the
+// centre), and a memo shared by both would be overwritten at every call. The free end is never
+// memoized (it changes at every call). thread_local, so that a const form shared by threads
+// stays safe.
 enum class Fn { exp, erf, erfc };
 struct Memo {
   Fn fn = Fn::exp;
   double arg = std::numeric_limits<double>::quiet_NaN();  // never equal: the first call misses
   double value = 0.0;
 };
-// The z0 end's erf term, the z1 end's, and the factor E in its two forms.
-thread_local Memo memo_lo, memo_hi, memo_exp, memo_exp_lower;
+// The fixed lower end's erf term and its exponential factor, the fixed upper end's.
+thread_local Memo memo_lower, memo_lower_exp, memo_upper, memo_upper_exp;
 
+double evaluate(Fn fn, double arg) {
+  return fn == Fn::exp ? std::exp(arg) : fn == Fn::erf ? std::erf(arg) : std::erfc(arg);
+}
 double memoized(Memo& m, Fn fn, double arg) {
   if (arg == m.arg && fn == m.fn) return m.value;
   m.fn = fn, m.arg = arg;
-  m.value = fn == Fn::exp ? std::exp(arg) : fn == Fn::erf ? std::erf(arg) : std::erfc(arg);
+  m.value = evaluate(fn, arg);
   return m.value;
+}
+// The term of one end: memoized when that end is the fixed one.
+double end_term(bool fixed, Memo& m, Fn fn, double arg) {
+  return fixed ? memoized(m, fn, arg) : evaluate(fn, arg);
 }
 }  // namespace
 
@@ -198,16 +208,19 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
+    const bool lower = fixed == FixedEnd::lower, upper = fixed == FixedEnd::upper;
     const double lower_exponent = c * (c - 2.0 * y0);
-    const double e = fixed == FixedEnd::lower && lower_exponent < 700.0 && a * length < 700.0
-                         ? memoized(memo_exp_lower, Fn::exp, lower_exponent) * k.factor
-                         : memoized(memo_exp, Fn::exp, c * (c - 2.0 * y1));
+    const double e = lower && lower_exponent < 700.0 && a * length < 700.0
+                         ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k.factor
+                         : end_term(upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
+    auto lo = [&](Fn fn, double arg) { return end_term(lower, memo_lower, fn, arg); };
+    auto hi = [&](Fn fn, double arg) { return end_term(upper, memo_upper, fn, arg); };
     if (x0 >= 0.0)
-      j = scale * e * (memoized(memo_lo, Fn::erfc, x0) - memoized(memo_hi, Fn::erfc, x1));
+      j = scale * e * (lo(Fn::erfc, x0) - hi(Fn::erfc, x1));
     else if (x1 <= 0.0)
-      j = scale * e * (memoized(memo_hi, Fn::erfc, -x1) - memoized(memo_lo, Fn::erfc, -x0));
+      j = scale * e * (hi(Fn::erfc, -x1) - lo(Fn::erfc, -x0));
     else
-      j = scale * e * (memoized(memo_hi, Fn::erf, x1) + memoized(memo_lo, Fn::erf, -x0));
+      j = scale * e * (hi(Fn::erf, x1) + lo(Fn::erf, -x0));
   }
   return f_inf() * (k.length - j);
 }

@@ -113,7 +113,8 @@ TEST(ExponentialForm, SurfaceSeriesAgreesWithQuadratureAndTheGeneralThinPath) {
 }
 
 // The exponential form memoizes the erf term of a repeated end (the solver's fixed end): a
-// memo hit must give the bits a fresh call gives, whatever the order of the calls.
+// memo hit must give the bits a fresh call gives, whatever the order of the calls, the two
+// kinds of call in turn included.
 TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
   auto f = make_depth_resistance("exponential");
   f->set_parameters(std::vector{2.0, 0.01});
@@ -127,11 +128,18 @@ TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
       return f->integrate_decayed(a, z0, z1, decay(a, z1 - z0),
                                   i < 5 ? FixedEnd::lower : FixedEnd::upper);
     };
-    std::vector<double> forward, backward(ends.size());
+    std::vector<double> forward, backward(ends.size()), interleaved(ends.size());
     for (std::size_t i = 0; i < ends.size(); ++i) forward.push_back(integral(i));
     for (std::size_t i = ends.size(); i-- > 0;) backward[i] = integral(i);
+    // Held-z0 and held-z1 calls in turn, as the stopping-time quadrature makes them.
+    for (std::size_t i = 0; i < 5; ++i) {
+      interleaved[i] = integral(i);
+      interleaved[i + 5] = integral(i + 5);
+    }
     for (std::size_t i = 0; i < ends.size(); ++i) {
       EXPECT_EQ(forward[i], backward[i])
+          << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
+      EXPECT_EQ(forward[i], interleaved[i])
           << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
       const double numeric = f->decayed_integral_by_quadrature(a, ends[i].first, ends[i].second);
       EXPECT_NEAR(forward[i], numeric, 1e-12 * std::abs(numeric) + 1e-300);
