@@ -1,6 +1,7 @@
 #include "models/depth_space_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,6 +15,10 @@ namespace gi::models {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
+
+// The most depths evaluated together (the quadrature's 21-point rule and its extensions ask for
+// at most 44 at once).
+constexpr std::size_t kMaxBatch = 48;
 
 // One h region [begin, end) with a = 2h/m and u(begin) = u_begin.
 struct Region {
@@ -46,6 +51,44 @@ class RegionProfile {
     return (two_over_m_ * f_.integrate_decayed(r_.a, z, d, k, FixedEnd::upper) -
             two_g_ * k.length) /
            k.factor;
+  }
+  // u at n depths z[i] at once (forward, as u(z)): the form's decayed integral over the array.
+  void u_many(const double* z, double* u, std::size_t n) const {
+    std::array<double, kMaxBatch> z0, z1, integral;
+    std::array<Decay, kMaxBatch> k;
+    std::size_t m = 0;
+    std::array<std::size_t, kMaxBatch> at;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double delta = z[i] - r_.begin;
+      if (!(delta > 0.0)) {
+        u[i] = r_.u_begin;
+        continue;
+      }
+      z0[m] = r_.begin, z1[m] = z[i], k[m] = decay(r_.a, delta), at[m++] = i;
+    }
+    f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::lower,
+                              {integral.data(), m});
+    for (std::size_t q = 0; q < m; ++q)
+      u[at[q]] = k[q].factor * r_.u_begin + two_g_ * k[q].length - two_over_m_ * integral[q];
+  }
+  // u at n depths z[i] at once, backward from the root d (as u_from_root).
+  void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
+    std::array<double, kMaxBatch> z0, z1, integral;
+    std::array<Decay, kMaxBatch> k;
+    std::size_t m = 0;
+    std::array<std::size_t, kMaxBatch> at;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double delta = d - z[i];
+      if (!(delta > 0.0)) {
+        u[i] = 0.0;
+        continue;
+      }
+      z0[m] = z[i], z1[m] = d, k[m] = decay(r_.a, delta), at[m++] = i;
+    }
+    f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::upper,
+                              {integral.data(), m});
+    for (std::size_t q = 0; q < m; ++q)
+      u[at[q]] = (two_over_m_ * integral[q] - two_g_ * k[q].length) / k[q].factor;
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
@@ -144,6 +187,50 @@ double find_stop_depth(const RegionProfile& p, double lo, double hi, long& itera
   return 0.5 * (lo + hi);
 }
 
+// The stopping-time integrand in σ on [0, 1] over [a, a + rest]: the smoothstep substitution
+// z = a + rest σ²(3 − 2σ), which removes the 1/sqrt singularity at a stop. One depth at a time
+// or all of a rule's nodes at once (`many`, which the quadrature uses when it is there), so that
+// the form can take its special functions over the array.
+struct TimeIntegrand {
+  const RegionProfile& p;
+  double a, rest, root;
+  bool ends_at_root;
+
+  double depth(double sigma) const { return a + rest * sigma * sigma * (3.0 - 2.0 * sigma); }
+  // Backward from the root near it, but only within a decay length of it: the backward form
+  // grows as e^{a (d - z)} and cancels catastrophically further up.
+  bool near_root(double sigma, double z) const {
+    return ends_at_root && sigma > 0.5 && p.region().a * (root - z) < 1.0;
+  }
+  double value(double sigma, double u) const {
+    if (!(u > 0.0)) return 0.0;
+    return 6.0 * rest * sigma * (1.0 - sigma) / std::sqrt(u);
+  }
+  double operator()(double sigma) const {
+    const double z = depth(sigma);
+    return value(sigma, near_root(sigma, z) ? p.u_from_root(z, root) : p.u(z));
+  }
+  void many(const double* sigma, double* out, std::size_t n) const {
+    for (; n > kMaxBatch; n -= kMaxBatch, sigma += kMaxBatch, out += kMaxBatch)
+      many(sigma, out, kMaxBatch);
+    std::array<double, kMaxBatch> z_forward, z_backward, u_forward, u_backward;
+    std::array<std::size_t, kMaxBatch> forward, backward;
+    std::size_t nf = 0, nb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double z = depth(sigma[i]);
+      if (near_root(sigma[i], z))
+        z_backward[nb] = z, backward[nb++] = i;
+      else
+        z_forward[nf] = z, forward[nf++] = i;
+    }
+    p.u_many(z_forward.data(), u_forward.data(), nf);
+    p.u_from_root_many(z_backward.data(), root, u_backward.data(), nb);
+    for (std::size_t q = 0; q < nf; ++q) out[forward[q]] = value(sigma[forward[q]], u_forward[q]);
+    for (std::size_t q = 0; q < nb; ++q)
+      out[backward[q]] = value(sigma[backward[q]], u_backward[q]);
+  }
+};
+
 // ∫_{z0}^{z1} dz / sqrt(u) inside one region; `root` is the depth where u vanishes at z1
 // (or NaN when u(z1) > 0).
 //
@@ -177,16 +264,7 @@ double region_time(const RegionProfile& p, double z0, double z1, double root, do
       a = b;
     }
   }
-  const double rest = z1 - a;
-  auto integrand = [&](double sigma) {
-    const double z = a + rest * sigma * sigma * (3.0 - 2.0 * sigma);
-    // Backward from the root near it, but only within a decay length of it: the backward form
-    // grows as e^{a (d - z)} and cancels catastrophically further up.
-    const bool near_root = ends_at_root && sigma > 0.5 && p.region().a * (root - z) < 1.0;
-    const double u = near_root ? p.u_from_root(z, root) : p.u(z);
-    if (!(u > 0.0)) return 0.0;
-    return 6.0 * rest * sigma * (1.0 - sigma) / std::sqrt(u);
-  };
+  const TimeIntegrand integrand{p, a, z1 - a, root, ends_at_root};
   total += check(integrate_adaptive(integrand, 0.0, 1.0, rel_tol, 0.0, 128), a, z1);
   return total;
 }

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+
+#include "models/vector_math.hpp"
 
 namespace gi::models {
 
@@ -223,6 +226,85 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
       j = scale * e * (hi(Fn::erf, x1) + lo(Fn::erf, -x0));
   }
   return f_inf() * (k.length - j);
+}
+
+// Three passes over the points: each either gets its value at once (an empty, thin or
+// far-left interval: integrate_decayed itself) or has its factor scale·E and its two erf terms
+// set up, the fixed end's from its memo and the free ends' queued; then the queued erf and
+// erfc are taken over arrays; then J and the result, with the branches of integrate_decayed.
+void ExponentialResistance::integrate_decayed_many(double a, std::span<const double> z0,
+                                                   std::span<const double> z1,
+                                                   std::span<const Decay> k, FixedEnd fixed,
+                                                   std::span<double> out) const {
+  constexpr std::size_t chunk = 32;
+  if (out.size() > chunk) {
+    for (std::size_t i = 0; i < out.size(); i += chunk) {
+      const std::size_t m = std::min(chunk, out.size() - i);
+      integrate_decayed_many(a, z0.subspan(i, m), z1.subspan(i, m), k.subspan(i, m), fixed,
+                             out.subspan(i, m));
+    }
+    return;
+  }
+  const double lam = lambda(), f = f_inf();
+  const double c = 0.5 * a * lam;
+  const double scale = 0.5 * lam * std::sqrt(std::numbers::pi);
+  const bool lower = fixed == FixedEnd::lower, upper = fixed == FixedEnd::upper;
+  enum Branch : std::uint8_t { done, right, left, straddle };  // x0 >= 0, x1 <= 0, x0 < 0 < x1
+  std::array<Branch, chunk> branch;
+  std::array<double, chunk> factor, lo, hi;
+  // Queued free terms: their argument, and where the value goes (lo or hi of point i).
+  std::array<double, 2 * chunk> erf_arg, erfc_arg;
+  std::array<double*, 2 * chunk> erf_to, erfc_to;
+  std::size_t n_erf = 0, n_erfc = 0;
+  auto term = [&](bool held, Memo& memo, Fn fn, double arg, double& to) {
+    if (held) {
+      to = memoized(memo, fn, arg);
+    } else if (fn == Fn::erf) {
+      erf_arg[n_erf] = arg, erf_to[n_erf++] = &to;
+    } else {
+      erfc_arg[n_erfc] = arg, erfc_to[n_erfc++] = &to;
+    }
+  };
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    branch[i] = done;
+    const double length = z1[i] - z0[i];
+    const double y1 = z1[i] / lam, y0 = z0[i] / lam;
+    const double x0 = y0 - c, x1 = y1 - c;
+    if (!(z1[i] > z0[i]) || length * std::min(y1 * y1, 1.0) <= 1e-3 * lam || x1 <= -25.0) {
+      out[i] = integrate_decayed(a, z0[i], z1[i], k[i], fixed);
+      continue;
+    }
+    const double lower_exponent = c * (c - 2.0 * y0);
+    const double e = lower && lower_exponent < 700.0 && a * length < 700.0
+                         ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k[i].factor
+                         : end_term(upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
+    factor[i] = scale * e;
+    if (x0 >= 0.0) {
+      branch[i] = right;
+      term(lower, memo_lower, Fn::erfc, x0, lo[i]);
+      term(upper, memo_upper, Fn::erfc, x1, hi[i]);
+    } else if (x1 <= 0.0) {
+      branch[i] = left;
+      term(upper, memo_upper, Fn::erfc, -x1, hi[i]);
+      term(lower, memo_lower, Fn::erfc, -x0, lo[i]);
+    } else {
+      branch[i] = straddle;
+      term(upper, memo_upper, Fn::erf, x1, hi[i]);
+      term(lower, memo_lower, Fn::erf, -x0, lo[i]);
+    }
+  }
+  std::array<double, 2 * chunk> values;
+  vmath::erf(erf_arg.data(), values.data(), n_erf);
+  for (std::size_t q = 0; q < n_erf; ++q) *erf_to[q] = values[q];
+  vmath::erfc(erfc_arg.data(), values.data(), n_erfc);
+  for (std::size_t q = 0; q < n_erfc; ++q) *erfc_to[q] = values[q];
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (branch[i] == done) continue;
+    const double j = branch[i] == right  ? factor[i] * (lo[i] - hi[i])
+                     : branch[i] == left ? factor[i] * (hi[i] - lo[i])
+                                         : factor[i] * (hi[i] + lo[i]);
+    out[i] = f * (k[i].length - j);
+  }
 }
 
 }  // namespace gi::models

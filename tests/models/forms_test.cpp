@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "models/form_registry.hpp"
@@ -143,6 +145,53 @@ TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
           << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
       const double numeric = f->decayed_integral_by_quadrature(a, ends[i].first, ends[i].second);
       EXPECT_NEAR(forward[i], numeric, 1e-12 * std::abs(numeric) + 1e-300);
+    }
+  }
+}
+
+// integrate_decayed_many, which the depth-space solver feeds with a rule's nodes, against
+// integrate_decayed point by point: the same bits from the default (every form but the
+// exponential), and within a few ulps of the integral's scale from the exponential form, whose
+// erf and erfc go over the array (vmath). Batches with one end held, as the solver makes them,
+// and with neither, at every decay rate of the integral tests above; lengths 0 to 40 (longer
+// than the form's chunk of 32).
+TEST_P(DepthForms, ManyPointsAtOnceAgreeWithOneAtATime) {
+  auto f = make_depth_resistance(GetParam());
+  f->set_parameters(sample_parameters(*f, 0.03));
+  const bool same_bits = GetParam() != "exponential";
+  for (double a : {0.0, 0.5, 40.0, 3e3, 9e3}) {
+    for (auto fixed : {FixedEnd::none, FixedEnd::lower, FixedEnd::upper}) {
+      for (std::size_t n : {0u, 1u, 5u, 33u, 40u}) {
+        std::vector<double> z0(n), z1(n), out(n, -1.0);
+        std::vector<Decay> k(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          // Depths from 0 to 0.3 m, with empty, thin and long intervals among them.
+          const double free = 0.3 * double((i * 7) % 41) / 40.0;
+          const double held = 0.02;
+          z0[i] =
+              fixed == FixedEnd::upper ? std::min(free, held) : held * (fixed != FixedEnd::none);
+          z1[i] = fixed == FixedEnd::upper ? held : std::max(free, z0[i]);
+          if (fixed == FixedEnd::none) z0[i] = 0.5 * free, z1[i] = free + 1e-5 * double(i % 3);
+          if (i % 11 == 4) z1[i] = z0[i] + 1e-9;  // a thin one
+          k[i] = decay(a, z1[i] - z0[i]);
+        }
+        f->integrate_decayed_many(a, z0, z1, k, fixed, out);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double one = f->integrate_decayed(a, z0[i], z1[i], k[i], fixed);
+          const auto where = [&] {
+            return std::string(GetParam()) + " a=" + std::to_string(a) + " n=" + std::to_string(n) +
+                   " [" + std::to_string(z0[i]) + "," + std::to_string(z1[i]) + "] hint " +
+                   std::to_string(int(fixed));
+          };
+          if (same_bits) {
+            EXPECT_EQ(out[i], one) << where();
+          } else {
+            // The erf difference scaled by f_inf λ: its few ulps bound the difference.
+            const double scale = f->limit_force() * 0.03 + std::abs(one);
+            EXPECT_NEAR(out[i], one, 1e-14 * scale) << where();
+          }
+        }
+      }
     }
   }
 }
