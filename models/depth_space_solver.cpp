@@ -66,6 +66,7 @@ class RegionProfile {
       }
       z0[m] = r_.begin, z1[m] = z[i], k[m] = decay(r_.a, delta), at[m++] = i;
     }
+    if (m == 0) return;
     f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::lower,
                               {integral.data(), m});
     for (std::size_t q = 0; q < m; ++q)
@@ -85,6 +86,7 @@ class RegionProfile {
       }
       z0[m] = z[i], z1[m] = d, k[m] = decay(r_.a, delta), at[m++] = i;
     }
+    if (m == 0) return;
     f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::upper,
                               {integral.data(), m});
     for (std::size_t q = 0; q < m; ++q)

@@ -294,6 +294,8 @@ void ExponentialResistance::integrate_decayed_many(double a, std::span<const dou
     }
   }
   std::array<double, 2 * chunk> values;
+  // Every point not done queues its free end (at least one term): none queued, all done.
+  if (n_erf + n_erfc == 0) return;
   vmath::erf(erf_arg.data(), values.data(), n_erf);
   for (std::size_t q = 0; q < n_erf; ++q) *erf_to[q] = values[q];
   vmath::erfc(erfc_arg.data(), values.data(), n_erfc);
