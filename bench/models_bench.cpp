@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -194,6 +195,30 @@ int main(int argc, char** argv) {
       }
       fmt::print("\n");
     }
+  }
+
+  // A new model at every query (the fitter's case): the exponential f's lambda moves by one ulp
+  // per query, so the solver's memo of a passed region (PassMemo) never hits.
+  fmt::print(
+      "\n## Exact path, a new model at every query (lambda + 1 ulp each): µs / query, min "
+      "and median of {}\n\n",
+      repeats);
+  fmt::print("| h | f | µs / query, min | median |\n| --- | --- | --- | --- |\n");
+  const SolveLimits new_model_limits{.max_depth = 0.5, .max_time = 2.0};
+  for (std::string_view h : {"constant", "two-regime"}) {
+    auto m = paper_like(h, "exponential");
+    std::array<double, 2> params{3.0, 0.02};
+    int k = 0;
+    const auto seconds = timing(
+        [&] {
+          params[1] = std::nextafter(params[1], 1.0);
+          m.f->set_parameters(params);
+          volatile double sink = exact.solve(m, 1.0 + (k++ % 10), new_model_limits).time;
+          (void)sink;
+        },
+        repeats);
+    fmt::print("| {} | exponential | {:.2f} | {:.2f} |\n", h, seconds.min * 1e6,
+               seconds.median * 1e6);
   }
 
   // The exponential form's special function, one by one and over arrays (models/vector_math).

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <typeindex>
 
 #include "models/exponential_moments.hpp"
 #include "models/quadrature.hpp"
@@ -27,6 +29,42 @@ struct Region {
   double a = 0.0;
   double u_begin = 0.0;
 };
+
+// The terms of u at a batch of depths forward from a region's start that do not depend on the
+// speed there: for the points past the start (their indices `at`), e^{-aΔ} and ∫_0^Δ e^{-ar} dr
+// (k) and the form's decayed integral.
+struct ForwardTerms {
+  std::size_t m = 0;
+  std::array<std::size_t, kMaxBatch> at;
+  std::array<Decay, kMaxBatch> k;
+  std::array<double, kMaxBatch> integral;
+};
+
+// A region the projectile passes through without stopping is integrated over the same interval
+// at every query of one model (with two-regime h, [0, z_s] for every impact deeper than z_s):
+// the quadrature asks for the same depths, whose ForwardTerms do not depend on v0. A few
+// thread_local entries keyed by every bit they depend on (the form's type and parameters, a, the
+// region's start, the depths, compared as bytes) keep them; a hit gives the very bits the
+// computation would, so results do not depend on the order of queries, and a changed parameter
+// (the fitter's next model) simply misses. Regions that end at a stop, whose depths change with
+// v0, never look here.
+struct PassMemo {
+  std::type_index form = typeid(void);
+  std::size_t n_params = 0, n = 0;
+  std::array<double, 6> params{};
+  double a = 0.0, begin = 0.0;
+  std::array<double, kMaxBatch> z{};
+  ForwardTerms terms;
+  unsigned long used = 0;  // when last found or kept: the least recent is replaced
+};
+constexpr std::size_t kPassMemos = 4;
+thread_local std::array<PassMemo, kPassMemos> pass_memo;
+thread_local unsigned long pass_memo_clock = 0;
+
+template <class T>
+bool same_bits(const T* x, const T* y, std::size_t n) {
+  return std::memcmp(x, y, n * sizeof(T)) == 0;
+}
 
 // The projectile's u(z) and u'(z) inside one region.
 class RegionProfile {
@@ -52,25 +90,47 @@ class RegionProfile {
             two_g_ * k.length) /
            k.factor;
   }
-  // u at n depths z[i] at once (forward, as u(z)): the form's decayed integral over the array.
-  void u_many(const double* z, double* u, std::size_t n) const {
-    std::array<double, kMaxBatch> z0, z1, integral;
-    std::array<Decay, kMaxBatch> k;
-    std::size_t m = 0;
-    std::array<std::size_t, kMaxBatch> at;
+  // u at n <= kMaxBatch depths z[i] at once (forward, as u(z)): the form's decayed integral
+  // over the array. `passed`: the region is passed through whole (the terms may repeat).
+  void u_many(const double* z, double* u, std::size_t n, bool passed) const {
+    if (n == 0) return;
+    std::fill_n(u, n, r_.u_begin);
+    const ForwardTerms& t = passed ? memoized_terms(z, n) : forward_terms(z, n, scratch_);
+    for (std::size_t q = 0; q < t.m; ++q)
+      u[t.at[q]] =
+          t.k[q].factor * r_.u_begin + two_g_ * t.k[q].length - two_over_m_ * t.integral[q];
+  }
+  const ForwardTerms& forward_terms(const double* z, std::size_t n, ForwardTerms& t) const {
+    std::array<double, kMaxBatch> z0, z1;
+    t.m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const double delta = z[i] - r_.begin;
-      if (!(delta > 0.0)) {
-        u[i] = r_.u_begin;
-        continue;
-      }
-      z0[m] = r_.begin, z1[m] = z[i], k[m] = decay(r_.a, delta), at[m++] = i;
+      if (!(delta > 0.0)) continue;
+      z0[t.m] = r_.begin, z1[t.m] = z[i], t.k[t.m] = decay(r_.a, delta), t.at[t.m++] = i;
     }
-    if (m == 0) return;
-    f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::lower,
-                              {integral.data(), m});
-    for (std::size_t q = 0; q < m; ++q)
-      u[at[q]] = k[q].factor * r_.u_begin + two_g_ * k[q].length - two_over_m_ * integral[q];
+    if (t.m > 0)
+      f_.integrate_decayed_many(r_.a, {z0.data(), t.m}, {z1.data(), t.m}, {t.k.data(), t.m},
+                                FixedEnd::lower, {t.integral.data(), t.m});
+    return t;
+  }
+  const ForwardTerms& memoized_terms(const double* z, std::size_t n) const {
+    const auto params = f_.parameters();
+    if (params.size() > PassMemo{}.params.size()) return forward_terms(z, n, scratch_);
+    const std::type_index form = typeid(f_);
+    for (auto& e : pass_memo)
+      if (e.n == n && e.z[0] == z[0] && e.form == form && same_bits(&e.a, &r_.a, 1) &&
+          same_bits(&e.begin, &r_.begin, 1) && e.n_params == params.size() &&
+          same_bits(e.params.data(), params.data(), params.size()) && same_bits(e.z.data(), z, n)) {
+        e.used = ++pass_memo_clock;
+        return e.terms;
+      }
+    PassMemo& e = *std::min_element(pass_memo.begin(), pass_memo.end(),
+                                    [](const auto& x, const auto& y) { return x.used < y.used; });
+    e.used = ++pass_memo_clock;
+    e.form = form, e.n_params = params.size(), e.n = n, e.a = r_.a, e.begin = r_.begin;
+    std::copy(params.begin(), params.end(), e.params.begin());
+    std::copy_n(z, n, e.z.begin());
+    return forward_terms(z, n, e.terms);
   }
   // u at n depths z[i] at once, backward from the root d (as u_from_root).
   void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
@@ -115,6 +175,7 @@ class RegionProfile {
   const DepthResistance& f_;
   double two_g_, two_over_m_;
   Region r_;
+  mutable ForwardTerms scratch_;  // u_many's terms when they are not memoized
 };
 
 // First root of u in (lo, hi] given u(lo) > 0 >= u(hi).
@@ -225,7 +286,7 @@ struct TimeIntegrand {
       else
         z_forward[nf] = z, forward[nf++] = i;
     }
-    p.u_many(z_forward.data(), u_forward.data(), nf);
+    p.u_many(z_forward.data(), u_forward.data(), nf, !ends_at_root);
     p.u_from_root_many(z_backward.data(), root, u_backward.data(), nb);
     for (std::size_t q = 0; q < nf; ++q) out[forward[q]] = value(sigma[forward[q]], u_forward[q]);
     for (std::size_t q = 0; q < nb; ++q)

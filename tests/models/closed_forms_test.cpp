@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "models/cvode_integrator.hpp"
 #include "models/depth_space_solver.hpp"
@@ -169,6 +171,50 @@ TEST_P(TwoRegime, MatchesRegionwiseClosedForm) {
     ASSERT_EQ(numeric.switch_times.size(), 1u);
     EXPECT_NEAR(numeric.switch_times[0], t_s, 1e-8 * t_s);
   }
+}
+
+// The solver memoizes the v0-independent terms of a region the projectile passes through whole
+// (models/depth_space_solver.cpp, PassMemo). A query must give the bits of the same query made
+// first on a fresh thread (no memo) whatever came before it: the same model at other speeds,
+// models that differ in one parameter by one ulp, and forms of another type with the same
+// parameter values (linear and quadratic f, both one k).
+TEST(TwoRegime, QueriesGiveTheSameBitsWhateverCameBefore) {
+  std::vector<PonceletModel> models;
+  for (double k : {60.0, std::nextafter(60.0, 100.0)}) {
+    models.push_back(make_model(TwoRegimeDrag(1.6, 0.55, 0.012), LinearResistance(k)));
+    models.push_back(make_model(TwoRegimeDrag(1.6, 0.55, 0.012), QuadraticResistance(k)));
+  }
+  for (double lambda : {0.02, std::nextafter(0.02, 1.0)})
+    models.push_back(
+        make_model(TwoRegimeDrag(1.6, 0.55, 0.012), ExponentialResistance(3.0, lambda)));
+  const std::vector<double> speeds{1.0, 4.0, 9.5, 2.0, 7.0};
+  // Fresh: each query on a thread of its own.
+  std::vector<ImpactResult> fresh;
+  for (const auto& model : models)
+    for (double v0 : speeds) {
+      std::thread([&] { fresh.push_back(DepthSpaceSolver().solve(model, v0)); }).join();
+      ASSERT_TRUE(fresh.back().stopped());
+      ASSERT_GT(fresh.back().depth, 0.012);  // passes region 1: the memoized case
+    }
+  // The same queries on this thread in three orders: by model, by speed, and backwards.
+  const DepthSpaceSolver solver;
+  auto check = [&](std::size_t mi, std::size_t vi, const char* order) {
+    const auto r = solver.solve(models[mi], speeds[vi]);
+    const auto& f = fresh[mi * speeds.size() + vi];
+    EXPECT_EQ(r.depth, f.depth) << order << " model " << mi << " v0 " << speeds[vi];
+    EXPECT_EQ(r.time, f.time) << order << " model " << mi << " v0 " << speeds[vi];
+    ASSERT_EQ(r.switch_times.size(), 1u);
+    EXPECT_EQ(r.switch_times[0], f.switch_times[0]) << order << " model " << mi;
+  };
+  for (std::size_t mi = 0; mi < models.size(); ++mi)
+    for (std::size_t vi = 0; vi < speeds.size(); ++vi) check(mi, vi, "by model");
+  for (std::size_t vi = 0; vi < speeds.size(); ++vi)
+    for (std::size_t mi = 0; mi < models.size(); ++mi) check(mi, vi, "by speed");
+  for (std::size_t i = models.size() * speeds.size(); i-- > 0;)
+    check(i / speeds.size(), i % speeds.size(), "backwards");
+  // One ulp of k or lambda changes the answer: the memo did not hand one model's terms to another.
+  EXPECT_NE(fresh[0].time, fresh[2 * speeds.size()].time);
+  EXPECT_NE(fresh[4 * speeds.size()].time, fresh[5 * speeds.size()].time);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, TwoRegime,
