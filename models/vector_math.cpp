@@ -36,24 +36,22 @@ void sse2(const double* x, double* y, std::size_t n) {
 }
 #endif
 
+// The AVX2 kernel where the CPU has it, else SSE2's, else the scalar function one by one.
+void apply(bool is_erf, const double* x, double* y, std::size_t n) {
+#if defined(GI_HAVE_LIBMVEC)
+  if (has_avx2()) return is_erf ? detail::erf_avx2(x, y, n) : detail::erfc_avx2(x, y, n);
+  return is_erf ? sse2<_ZGVbN2v_erf>(x, y, n) : sse2<_ZGVbN2v_erfc>(x, y, n);
+#else
+  for (std::size_t i = 0; i < n; ++i) y[i] = is_erf ? std::erf(x[i]) : std::erfc(x[i]);
+#endif
+}
 }  // namespace
 
 void erf(const double* x, double* y, std::size_t n) {
-#if defined(GI_HAVE_LIBMVEC)
-  if (has_avx2()) return detail::erf_avx2(x, y, n);
-  return sse2<_ZGVbN2v_erf>(x, y, n);
-#else
-  for (std::size_t i = 0; i < n; ++i) y[i] = std::erf(x[i]);
-#endif
+  apply(true, x, y, n);
 }
-
 void erfc(const double* x, double* y, std::size_t n) {
-#if defined(GI_HAVE_LIBMVEC)
-  if (has_avx2()) return detail::erfc_avx2(x, y, n);
-  return sse2<_ZGVbN2v_erfc>(x, y, n);
-#else
-  for (std::size_t i = 0; i < n; ++i) y[i] = std::erfc(x[i]);
-#endif
+  apply(false, x, y, n);
 }
 
 const char* path() {
