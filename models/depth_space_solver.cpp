@@ -127,10 +127,13 @@ class RegionProfile {
     PassMemo& e = *std::min_element(pass_memo.begin(), pass_memo.end(),
                                     [](const auto& x, const auto& y) { return x.used < y.used; });
     e.used = ++pass_memo_clock;
-    e.form = form, e.n_params = params.size(), e.n = n, e.a = r_.a, e.begin = r_.begin;
+    e.n = 0;  // matches nothing until its terms are complete (a form's integral may throw)
+    forward_terms(z, n, e.terms);
+    e.form = form, e.n_params = params.size(), e.a = r_.a, e.begin = r_.begin;
     std::copy(params.begin(), params.end(), e.params.begin());
     std::copy_n(z, n, e.z.begin());
-    return forward_terms(z, n, e.terms);
+    e.n = n;
+    return e.terms;
   }
   // u at n depths z[i] at once, backward from the root d (as u_from_root).
   void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
