@@ -197,8 +197,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  // A new model at every query (the worst case, as in a fit to one trace): the exponential f's lambda moves by one ulp
-  // per query, so the solver's memo of a passed region (PassMemo) never hits.
+  // A new model at every query (the worst case, as in a fit to one trace): the exponential f's
+  // lambda moves by one ulp per query, so the solver's memo of a passed region (PassMemo) never
+  // hits.
   fmt::print(
       "\n## Exact path, a new model at every query (lambda + 1 ulp each): µs / query, min "
       "and median of {}\n\n",
