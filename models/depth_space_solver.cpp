@@ -30,10 +30,10 @@ struct Region {
   double u_begin = 0.0;
 };
 
-// The terms of u at a batch of depths forward from a region's start that do not depend on the
-// speed there: for the points past the start (their indices `at`), e^{-aΔ} and ∫_0^Δ e^{-ar} dr
-// (k) and the form's decayed integral.
-struct ForwardTerms {
+// The terms of u at a batch of depths that do not depend on the speed: for the points on the
+// integrated side of the held end (their indices `at`), e^{-aΔ} and ∫_0^Δ e^{-ar} dr (k) and the
+// form's decayed integral over Δ.
+struct DecayTerms {
   std::size_t m = 0;
   std::array<std::size_t, kMaxBatch> at;
   std::array<Decay, kMaxBatch> k;
@@ -42,19 +42,20 @@ struct ForwardTerms {
 
 // A region the projectile passes through without stopping is integrated over the same interval
 // at every query of one model (with two-regime h, [0, z_s] for every impact deeper than z_s):
-// the quadrature asks for the same depths, whose ForwardTerms do not depend on v0. A few
+// the quadrature asks for the same depths, whose forward DecayTerms do not depend on v0. A few
 // thread_local entries keyed by every bit they depend on (the form's type and parameters, a, the
 // region's start, the depths, compared as bytes) keep them; a hit gives the very bits the
 // computation would, so results do not depend on the order of queries, and a changed parameter
 // (the fitter's next model) simply misses. Regions that end at a stop, whose depths change with
 // v0, never look here.
+constexpr std::size_t kMemoParams = 6;  // forms with more parameters are not memoized
 struct PassMemo {
   std::type_index form = typeid(void);
   std::size_t n_params = 0, n = 0;
-  std::array<double, 6> params{};
+  std::array<double, kMemoParams> params{};
   double a = 0.0, begin = 0.0;
   std::array<double, kMaxBatch> z{};
-  ForwardTerms terms;
+  DecayTerms terms;
   unsigned long used = 0;  // when last found or kept: the least recent is replaced
 };
 constexpr std::size_t kPassMemos = 4;
@@ -95,27 +96,33 @@ class RegionProfile {
   void u_many(const double* z, double* u, std::size_t n, bool passed) const {
     if (n == 0) return;
     std::fill_n(u, n, r_.u_begin);
-    const ForwardTerms& t = passed ? memoized_terms(z, n) : forward_terms(z, n, scratch_);
+    const DecayTerms& t =
+        passed ? memoized_terms(z, n) : decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
     for (std::size_t q = 0; q < t.m; ++q)
       u[t.at[q]] =
           t.k[q].factor * r_.u_begin + two_g_ * t.k[q].length - two_over_m_ * t.integral[q];
   }
-  const ForwardTerms& forward_terms(const double* z, std::size_t n, ForwardTerms& t) const {
+  // The terms at n depths with `end` held: the region's start going forward (FixedEnd::lower,
+  // the depths below it), a root going backward (FixedEnd::upper, the depths above it).
+  template <FixedEnd held>
+  const DecayTerms& decay_terms(const double* z, std::size_t n, double end, DecayTerms& t) const {
+    constexpr bool forward = held == FixedEnd::lower;
     std::array<double, kMaxBatch> z0, z1;
     t.m = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double delta = z[i] - r_.begin;
+      const double delta = forward ? z[i] - end : end - z[i];
       if (!(delta > 0.0)) continue;
-      z0[t.m] = r_.begin, z1[t.m] = z[i], t.k[t.m] = decay(r_.a, delta), t.at[t.m++] = i;
+      z0[t.m] = forward ? end : z[i], z1[t.m] = forward ? z[i] : end;
+      t.k[t.m] = decay(r_.a, delta), t.at[t.m++] = i;
     }
     if (t.m > 0)
-      f_.integrate_decayed_many(r_.a, {z0.data(), t.m}, {z1.data(), t.m}, {t.k.data(), t.m},
-                                FixedEnd::lower, {t.integral.data(), t.m});
+      f_.integrate_decayed_many(r_.a, {z0.data(), t.m}, {z1.data(), t.m}, {t.k.data(), t.m}, held,
+                                {t.integral.data(), t.m});
     return t;
   }
-  const ForwardTerms& memoized_terms(const double* z, std::size_t n) const {
+  const DecayTerms& memoized_terms(const double* z, std::size_t n) const {
     const auto params = f_.parameters();
-    if (params.size() > PassMemo{}.params.size()) return forward_terms(z, n, scratch_);
+    if (params.size() > kMemoParams) return decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
     const std::type_index form = typeid(f_);
     for (auto& e : pass_memo)
       if (e.n == n && e.z[0] == z[0] && e.form == form && same_bits(&e.a, &r_.a, 1) &&
@@ -128,7 +135,7 @@ class RegionProfile {
                                     [](const auto& x, const auto& y) { return x.used < y.used; });
     e.used = ++pass_memo_clock;
     e.n = 0;  // matches nothing until its terms are complete (a form's integral may throw)
-    forward_terms(z, n, e.terms);
+    decay_terms<FixedEnd::lower>(z, n, r_.begin, e.terms);
     e.form = form, e.n_params = params.size(), e.a = r_.a, e.begin = r_.begin;
     std::copy(params.begin(), params.end(), e.params.begin());
     std::copy_n(z, n, e.z.begin());
@@ -137,23 +144,10 @@ class RegionProfile {
   }
   // u at n depths z[i] at once, backward from the root d (as u_from_root).
   void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
-    std::array<double, kMaxBatch> z0, z1, integral;
-    std::array<Decay, kMaxBatch> k;
-    std::size_t m = 0;
-    std::array<std::size_t, kMaxBatch> at;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = d - z[i];
-      if (!(delta > 0.0)) {
-        u[i] = 0.0;
-        continue;
-      }
-      z0[m] = z[i], z1[m] = d, k[m] = decay(r_.a, delta), at[m++] = i;
-    }
-    if (m == 0) return;
-    f_.integrate_decayed_many(r_.a, {z0.data(), m}, {z1.data(), m}, {k.data(), m}, FixedEnd::upper,
-                              {integral.data(), m});
-    for (std::size_t q = 0; q < m; ++q)
-      u[at[q]] = (two_over_m_ * integral[q] - two_g_ * k[q].length) / k[q].factor;
+    std::fill_n(u, n, 0.0);
+    const DecayTerms& t = decay_terms<FixedEnd::upper>(z, n, d, scratch_);
+    for (std::size_t q = 0; q < t.m; ++q)
+      u[t.at[q]] = (two_over_m_ * t.integral[q] - two_g_ * t.k[q].length) / t.k[q].factor;
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
@@ -178,7 +172,7 @@ class RegionProfile {
   const DepthResistance& f_;
   double two_g_, two_over_m_;
   Region r_;
-  mutable ForwardTerms scratch_;  // u_many's terms when they are not memoized
+  mutable DecayTerms scratch_;  // u_many's terms when they are not memoized
 };
 
 // First root of u in (lo, hi] given u(lo) > 0 >= u(hi).
@@ -254,9 +248,9 @@ double find_stop_depth(const RegionProfile& p, double lo, double hi, long& itera
 }
 
 // The stopping-time integrand in σ on [0, 1] over [a, a + rest]: the smoothstep substitution
-// z = a + rest σ²(3 − 2σ), which removes the 1/sqrt singularity at a stop. One depth at a time
-// or all of a rule's nodes at once (`many`, which the quadrature uses when it is there), so that
-// the form can take its special functions over the array.
+// z = a + rest σ²(3 − 2σ), which removes the 1/sqrt singularity at a stop. The quadrature hands
+// it all of a rule's nodes at once (`many`: a BatchIntegrand), so that the form can take its
+// special functions over the array.
 struct TimeIntegrand {
   const RegionProfile& p;
   double a, rest, root;
@@ -271,10 +265,6 @@ struct TimeIntegrand {
   double value(double sigma, double u) const {
     if (!(u > 0.0)) return 0.0;
     return 6.0 * rest * sigma * (1.0 - sigma) / std::sqrt(u);
-  }
-  double operator()(double sigma) const {
-    const double z = depth(sigma);
-    return value(sigma, near_root(sigma, z) ? p.u_from_root(z, root) : p.u(z));
   }
   void many(const double* sigma, double* out, std::size_t n) const {
     for (; n > kMaxBatch; n -= kMaxBatch, sigma += kMaxBatch, out += kMaxBatch)

@@ -34,10 +34,17 @@ void expect_ulps(double a, double b, double ulps, double x, std::string_view fn)
   EXPECT_LE(std::abs(a - b), ulps * ulp) << fn << "(" << x << "): " << a << " against " << b;
 }
 
-TEST(VectorMath, PathIsOneOfTheThree) {
+// With libmvec the path follows the CPU: AVX2 (with FMA) where it has them, else SSE2.
+TEST(VectorMath, PathFollowsTheCpu) {
   const std::string_view path = vmath::path();
-  EXPECT_TRUE(path == "avx2" || path == "sse2" || path == "scalar") << path;
   std::cout << "vmath path on this machine: " << path << "\n";
+  ASSERT_TRUE(path == "avx2" || path == "sse2" || path == "scalar") << path;
+#if defined(__x86_64__)
+  if (path != "scalar") {
+    const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    EXPECT_EQ(path, avx2 ? "avx2" : "sse2");
+  }
+#endif
 }
 
 TEST(VectorMath, ErfAndErfcWithinFourUlpsOfTheScalarFunctions) {
