@@ -844,7 +844,7 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
     cut_finish_ranges();
   const int parts = static_cast<int>(finish_begin.size()) - 1;
   ChunkRanges ranges(parts);
-  for (int part = 0; part < parts && parts > 1; ++part)  // (one thread takes its range whole)
+  for (int part = 0; part < parts; ++part)
     ranges.reset(
         part, static_cast<std::uint32_t>(
                   (finish_begin[part + 1] - finish_begin[part] + kFinishChunk - 1) / kFinishChunk));
@@ -852,7 +852,7 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
   {
     std::size_t my_worst = wc_wall.size();
     std::size_t my_bad = np;
-    auto finish = [&](std::size_t p) __attribute__((always_inline)) {
+    auto finish = [&](std::size_t p) {
       if (!awake[p]) return;
       Vec3 fs = f[p], ts = tq[p];
       if (owner[p] < 0) fs = {}, ts = {};
@@ -905,25 +905,17 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
     };
     // Each thread finishes its range of slots (finish_begin), owned and boundary particles
     // alike, then takes chunks from the back of the ranges not yet done (ChunkRanges).
-    // Both forced inline: with two call sites GCC keeps them out of line, a call per particle
-    // with the reductions behind references, where the static loop had them in registers.
-    auto finish_slots = [&](std::size_t p0, std::size_t p1) __attribute__((always_inline)) {
+    auto run = [&](int part, long chunk) {
+      const std::size_t p0 = finish_begin[part] + static_cast<std::size_t>(chunk) * kFinishChunk;
+      const std::size_t p1 = std::min(p0 + kFinishChunk, finish_begin[part + 1]);
       for (std::size_t p = p0; p < p1; ++p) finish(p);
     };
-    auto finish_chunk = [&](int part, long chunk) {
-      const std::size_t p0 = finish_begin[part] + static_cast<std::size_t>(chunk) * kFinishChunk;
-      finish_slots(p0, std::min(p0 + kFinishChunk, finish_begin[part + 1]));
-    };
-    if (parts == 1) {  // one thread: nothing to share
-      finish_slots(finish_begin[0], finish_begin[1]);
-    } else {
-      const int me = omp_get_thread_num();
-      if (me < parts)
-        for (long c; (c = ranges.take(me, true)) >= 0;) finish_chunk(me, c);
-      for (int i = 1; i <= parts; ++i) {
-        const int other = (me + i) % parts;
-        for (long c; (c = ranges.take(other, false)) >= 0;) finish_chunk(other, c);
-      }
+    const int me = omp_get_thread_num();
+    if (me < parts)
+      for (long c; (c = ranges.take(me, true)) >= 0;) run(me, c);
+    for (int i = 1; i <= parts; ++i) {
+      const int other = (me + i) % parts;
+      for (long c; (c = ranges.take(other, false)) >= 0;) run(other, c);
     }
 #pragma omp critical
     {
