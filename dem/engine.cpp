@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <istream>
 #include <limits>
-#include <memory>
 #include <numbers>
 #include <optional>
 #include <ostream>
@@ -18,7 +17,6 @@
 #include <type_traits>
 
 #include "dem/binary_archive.hpp"
-#include "dem/chunk_ranges.hpp"
 #include "dem/contact_batch.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/time_step.hpp"
@@ -45,9 +43,6 @@ constexpr double kStepGrowth = 1.02;           // adaptive step: the most it gro
 
 // Pairs per chunk of the two-pass force loop (its index buffer lives on the stack).
 constexpr std::size_t kPairChunk = 256;
-
-// Particles per chunk of the finishing pass's work sharing.
-constexpr std::size_t kFinishChunk = 128;
 
 // What a contact remembers across a neighbour rebuild.
 struct History {
@@ -842,12 +837,6 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
   // Cut after every rebuild (which clears them), a load, or a change of thread count.
   if (finish_begin.size() != static_cast<std::size_t>(std::max(1, threads())) + 1)
     cut_finish_ranges();
-  const int parts = static_cast<int>(finish_begin.size()) - 1;
-  ChunkRanges ranges(parts);
-  for (int part = 0; part < parts; ++part)
-    ranges.reset(
-        part, static_cast<std::uint32_t>(
-                  (finish_begin[part + 1] - finish_begin[part] + kFinishChunk - 1) / kFinishChunk));
 #pragma omp parallel num_threads(threads()) reduction(max : vmax2, vnear2, xi_max)
   {
     std::size_t my_worst = wc_wall.size();
@@ -903,20 +892,11 @@ std::size_t Engine::State::finish_particles(bool kick, bool drift_next, double n
         if (!(is_finite(v[p]) && is_finite(w[p]) && is_finite(x[p])) && p < my_bad) my_bad = p;
       }
     };
-    // Each thread finishes its range of slots (finish_begin), owned and boundary particles
-    // alike, then takes chunks from the back of the ranges not yet done (ChunkRanges).
-    auto run = [&](int part, long chunk) {
-      const std::size_t p0 = finish_begin[part] + static_cast<std::size_t>(chunk) * kFinishChunk;
-      const std::size_t p1 = std::min(p0 + kFinishChunk, finish_begin[part + 1]);
-      for (std::size_t p = p0; p < p1; ++p) finish(p);
-    };
-    const int me = omp_get_thread_num();
-    if (me < parts)
-      for (long c; (c = ranges.take(me, true)) >= 0;) run(me, c);
-    for (int i = 1; i <= parts; ++i) {
-      const int other = (me + i) % parts;
-      for (long c; (c = ranges.take(other, false)) >= 0;) run(other, c);
-    }
+    // Each thread finishes one range of slots (finish_begin), owned and boundary particles alike.
+    const int parts = static_cast<int>(finish_begin.size()) - 1;
+#pragma omp for schedule(static, 1) nowait
+    for (int part = 0; part < parts; ++part)
+      for (std::size_t p = finish_begin[part]; p < finish_begin[part + 1]; ++p) finish(p);
 #pragma omp critical
     {
       worst = std::min(worst, my_worst);

@@ -55,8 +55,7 @@ target_compile_definitions(poncelet_fit_test PRIVATE
 add_dependencies(poncelet_fit_test poncelet_fit predict_depth)
 gtest_discover_tests(poncelet_fit_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TIMEOUT 300)
 
-add_executable(dem_test dem/contact_theory_test.cpp dem/contact_batch_test.cpp dem/engine_test.cpp
-                        dem/chunk_ranges_test.cpp)
+add_executable(dem_test dem/contact_theory_test.cpp dem/contact_batch_test.cpp dem/engine_test.cpp)
 target_link_libraries(dem_test PRIVATE gi::dem gi_warnings GTest::gtest_main)
 # Tests that run two OpenMP threads are the suites named Threads*: they run alone (RUN_SERIAL),
 # since two two-thread tests side by side on two cores wait at every barrier for a core (CI saw
