@@ -78,18 +78,7 @@ class RegionProfile {
     const double delta = z - r_.begin;
     if (!(delta > 0.0)) return r_.u_begin;
     const Decay k = decay(r_.a, delta);
-    return k.factor * r_.u_begin + two_g_ * k.length -
-           two_over_m_ * f_.integrate_decayed(r_.a, r_.begin, z, k, FixedEnd::lower);
-  }
-  // Backward from a root d (u(d) = 0): accurate near the root, where the forward form
-  // subtracts nearly equal numbers.
-  double u_from_root(double z, double d) const {
-    const double delta = d - z;
-    if (!(delta > 0.0)) return 0.0;
-    const Decay k = decay(r_.a, delta);
-    return (two_over_m_ * f_.integrate_decayed(r_.a, z, d, k, FixedEnd::upper) -
-            two_g_ * k.length) /
-           k.factor;
+    return forward(k, f_.integrate_decayed(r_.a, r_.begin, z, k, FixedEnd::lower));
   }
   // u at n <= kMaxBatch depths z[i] at once (forward, as u(z)): the form's decayed integral
   // over the array. `passed`: the region is passed through whole (the terms may repeat).
@@ -98,9 +87,7 @@ class RegionProfile {
     std::fill_n(u, n, r_.u_begin);
     const DecayTerms& t =
         passed ? memoized_terms(z, n) : decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
-    for (std::size_t q = 0; q < t.m; ++q)
-      u[t.at[q]] =
-          t.k[q].factor * r_.u_begin + two_g_ * t.k[q].length - two_over_m_ * t.integral[q];
+    for (std::size_t q = 0; q < t.m; ++q) u[t.at[q]] = forward(t.k[q], t.integral[q]);
   }
   // The terms at n depths with `end` held: the region's start going forward (FixedEnd::lower,
   // the depths below it), a root going backward (FixedEnd::upper, the depths above it).
@@ -142,12 +129,12 @@ class RegionProfile {
     e.n = n;
     return e.terms;
   }
-  // u at n depths z[i] at once, backward from the root d (as u_from_root).
+  // u at n depths z[i] at once, backward from a root d (u(d) = 0): accurate near the root,
+  // where the forward form subtracts nearly equal numbers.
   void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
     std::fill_n(u, n, 0.0);
     const DecayTerms& t = decay_terms<FixedEnd::upper>(z, n, d, scratch_);
-    for (std::size_t q = 0; q < t.m; ++q)
-      u[t.at[q]] = (two_over_m_ * t.integral[q] - two_g_ * t.k[q].length) / t.k[q].factor;
+    for (std::size_t q = 0; q < t.m; ++q) u[t.at[q]] = backward(t.k[q], t.integral[q]);
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
@@ -169,6 +156,15 @@ class RegionProfile {
   double gravity() const { return 0.5 * two_g_; }
 
  private:
+  // u from the decay pair and the form's decayed integral over Δ: forward, Δ = z − begin;
+  // backward, Δ = d − z from a root d.
+  double forward(const Decay& k, double integral) const {
+    return k.factor * r_.u_begin + two_g_ * k.length - two_over_m_ * integral;
+  }
+  double backward(const Decay& k, double integral) const {
+    return (two_over_m_ * integral - two_g_ * k.length) / k.factor;
+  }
+
   const DepthResistance& f_;
   double two_g_, two_over_m_;
   Region r_;

@@ -159,6 +159,21 @@ double memoized(Memo& m, Fn fn, double arg) {
 double end_term(bool fixed, Memo& m, Fn fn, double arg) {
   return fixed ? memoized(m, fn, arg) : evaluate(fn, arg);
 }
+// Thin or shallow: L min(y1², 1) <= λ/1000, where the closed form loses digits (the series of
+// thin_decayed_integral instead).
+bool thin_interval(double length, double y1, double lam) {
+  return length * std::min(y1 * y1, 1.0) <= 1e-3 * lam;
+}
+// The factor E of J = λ√π/2 E [erf difference] (integrate_decayed's comment): from the lower
+// end's memoized exponential and k's e^{-aL} when z0 is fixed and both are normal numbers, else
+// one exp of the upper end's form (memoized when z1 is fixed).
+double square_factor(FixedEnd fixed, double a, double c, double y0, double y1, double length,
+                     const Decay& k) {
+  const double lower_exponent = c * (c - 2.0 * y0);
+  return fixed == FixedEnd::lower && lower_exponent < 700.0 && a * length < 700.0
+             ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k.factor
+             : end_term(fixed == FixedEnd::upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
+}
 }  // namespace
 
 ExponentialResistance::ExponentialResistance(double f_inf, double lambda) : DepthResistance(2) {
@@ -198,8 +213,7 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
                                                 FixedEnd fixed) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
-  const double y1_sq = (z1 / lam) * (z1 / lam);
-  if (length * std::min(y1_sq, 1.0) <= 1e-3 * lam)
+  if (thin_interval(length, z1 / lam, lam))
     return z0 == 0.0 && a * length <= 0.25 ? surface_decayed_integral(f_inf(), lam, a, length)
                                            : thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
   const double c = 0.5 * a * lam;
@@ -212,10 +226,7 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
     const bool lower = fixed == FixedEnd::lower, upper = fixed == FixedEnd::upper;
-    const double lower_exponent = c * (c - 2.0 * y0);
-    const double e = lower && lower_exponent < 700.0 && a * length < 700.0
-                         ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k.factor
-                         : end_term(upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
+    const double e = square_factor(fixed, a, c, y0, y1, length, k);
     auto lo = [&](Fn fn, double arg) { return end_term(lower, memo_lower, fn, arg); };
     auto hi = [&](Fn fn, double arg) { return end_term(upper, memo_upper, fn, arg); };
     if (x0 >= 0.0)
@@ -270,15 +281,11 @@ void ExponentialResistance::integrate_decayed_many(double a, std::span<const dou
     const double length = z1[i] - z0[i];
     const double y1 = z1[i] / lam, y0 = z0[i] / lam;
     const double x0 = y0 - c, x1 = y1 - c;
-    if (!(z1[i] > z0[i]) || length * std::min(y1 * y1, 1.0) <= 1e-3 * lam || x1 <= -25.0) {
+    if (!(z1[i] > z0[i]) || thin_interval(length, y1, lam) || x1 <= -25.0) {
       out[i] = integrate_decayed(a, z0[i], z1[i], k[i], fixed);
       continue;
     }
-    const double lower_exponent = c * (c - 2.0 * y0);
-    const double e = lower && lower_exponent < 700.0 && a * length < 700.0
-                         ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k[i].factor
-                         : end_term(upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
-    factor[i] = scale * e;
+    factor[i] = scale * square_factor(fixed, a, c, y0, y1, length, k[i]);
     if (x0 >= 0.0) {
       branch[i] = right;
       term(lower, memo_lower, Fn::erfc, x0, lo[i]);
