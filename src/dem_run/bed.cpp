@@ -223,7 +223,7 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   s.expected_speed = std::max(0.5, std::sqrt(2.0 * kGravity * top));
   s.steps_per_contact = b.steps_per_contact;
   s.sleep = scene.sleep;
-  s.sleep.enabled = true;  // settled layers stop costing while the rest is still falling
+  s.sleep.enabled = b.sleep;  // settled layers stop costing while the rest is still falling
   auto scaled = [&](double factor) {
     std::vector<dem::Material> m = scene.materials;
     for (auto& x : m) {
@@ -345,6 +345,7 @@ std::string bed_key(const Scene& scene) {
     << ',' << b.height << ',' << b.file << ',' << b.settle_time_max << ',' << b.rest_energy << ','
     << b.softening << ',' << b.restitution << ',' << b.steps_per_contact << ',' << b.relax_damping
     << ',' << b.stiffening_damping << ";seed:" << scene.seed;
+  if (!b.sleep) k << ";bed-sleep:off";  // only when off: the keys of beds written before match
   return k.str();
 }
 

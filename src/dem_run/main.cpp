@@ -108,8 +108,18 @@ std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
 
 Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::path& dir,
                int threads, bool chatty, std::string& bed_path) {
+  auto last_log = std::chrono::steady_clock::now();
   auto say = [&](const std::string& line) {
-    if (chatty) std::cerr << "\r\033[K" << line << std::flush;
+    if (chatty) {
+      std::cerr << "\r\033[K" << line << std::flush;
+      return;
+    }
+    // A log file: a plain line every --log-every seconds, as the impacts do.
+    if (a.quiet || !(a.log_every > 0.0)) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_log).count() < a.log_every) return;
+    last_log = now;
+    std::cerr << line << std::endl;
   };
   if (std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path)) return std::move(*bed);
   Bed bed = prepare_bed(scene, threads, say);

@@ -327,7 +327,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
   }
   {
     // Off by default for impacts: on s1 it moved t_stop by 41% (docs/benchmarks.md); bed
-    // deposition always sleeps.
+    // deposition sleeps unless bed.sleep = false.
     sc.sleep.enabled = false;
     if (const toml::table* t = top.subtable("sleep")) {
       Reader r(*t, "sleep", source);
@@ -447,9 +447,10 @@ Scene parse_scene(const std::string& text, const std::string& source,
     if (!(b.stiffening_damping >= 0.0))
       fail(source, "bed.stiffening_damping", b.stiffening_damping,
            "expected a drag rate >= 0 (1/s) for the re-stiffening stages");
+    b.sleep = r.boolean("sleep", b.sleep);
     r.finish(
         "material, file, diameter_min, diameter_max, grains, height, settle_time_max, rest_energy, "
-        "softening, restitution, steps_per_contact, relax_damping, stiffening_damping");
+        "softening, restitution, steps_per_contact, relax_damping, stiffening_damping, sleep");
 
     const toml::table* pt = top.subtable("projectile");
     if (!pt) throw InputError(source, "projectile", "", "missing; expected a [projectile] table");

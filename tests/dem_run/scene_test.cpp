@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "src/dem_run/bed.hpp"
 #include "src/dem_run/scene.hpp"
 #include "src/io/input_error.hpp"
 
@@ -73,6 +74,18 @@ TEST(Scene, DefaultsAndOverrides) {
   EXPECT_TRUE(a.engine_settings(5.0, 1).adaptive_dt);
 }
 
+TEST(Scene, BedSleepSwitch) {
+  const Scene on = parse_scene(kBase, "scene.toml");
+  const Scene off = parse_scene(kBase, "scene.toml", {"bed.sleep=false"});
+  EXPECT_TRUE(on.bed.sleep);  // the deposition sleeps unless told not to
+  EXPECT_FALSE(off.bed.sleep);
+  // A bed deposited without sleeping is another bed: it must not be reused for the default, and
+  // the default's key is the one beds written before the switch carry.
+  EXPECT_NE(bed_key(on), bed_key(off));
+  EXPECT_EQ(bed_key(on).find("sleep"), std::string::npos);
+  EXPECT_EQ(bed_key(parse_scene(kBase, "scene.toml", {"bed.sleep=true"})), bed_key(on));
+}
+
 TEST(Scene, RejectsEachKindOfBadInput) {
   struct Case {
     std::vector<std::string> overrides;
@@ -94,6 +107,7 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"bed.height=0.03"}, "exactly one of grains"},  // both grains and height
       {{"frobnicate=1"}, "frobnicate"},                // unknown table
       {{"sleep.enabled=3"}, "sleep.enabled"},          // wrong type
+      {{"bed.sleep=\"no\""}, "bed.sleep = \"no\""},      // wrong type
       {{"run.max_overlap=0.7"}, "run.max_overlap"},    // beyond small strain
       {{"run.hold=2e-3", "run.after_halt=1e-3"}, "run.after_halt = 0.001"},  // shorter than hold
       {{"run.after_halt=-1.0"}, "run.after_halt"},                           // negative

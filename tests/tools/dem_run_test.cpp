@@ -132,10 +132,13 @@ TEST_F(DemRun, LogEveryWritesPlainProgressLinesWhenStderrIsAFile) {
   const auto silent = run_tool(common);
   ASSERT_EQ(silent.status, 0) << silent.err;
   EXPECT_EQ(silent.err.find("[v0 = 2 m/s] t ="), std::string::npos) << silent.err;
+  EXPECT_EQ(silent.err.find("bed: deposition"), std::string::npos) << silent.err;
   std::filesystem::remove(dir_ / "impact-v2.h5");
+  std::filesystem::remove(dir_ / "bed.h5");  // the bed's preparation reports its stages too
   const auto logged = run_tool(common + " --log-every 1e-9");
   ASSERT_EQ(logged.status, 0) << logged.err;
   EXPECT_NE(logged.err.find("[v0 = 2 m/s] t ="), std::string::npos) << logged.err;
+  EXPECT_NE(logged.err.find("bed: deposition"), std::string::npos) << logged.err;
   EXPECT_EQ(logged.err.find('\r'), std::string::npos) << "plain lines, no carriage returns";
   EXPECT_EQ(logged.err.find("\033["), std::string::npos) << "no terminal escapes";
 }
