@@ -223,7 +223,9 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
   s.expected_speed = std::max(0.5, std::sqrt(2.0 * kGravity * top));
   s.steps_per_contact = b.steps_per_contact;
   s.sleep = scene.sleep;
-  s.sleep.enabled = b.sleep;  // settled layers stop costing while the rest is still falling
+  // Settled layers stop costing while the rest still falls (bed.sleep). On the paper bed the
+  // bookkeeping costs more than it saves: 16.8 min against 12.7 min (docs/benchmarks.md).
+  s.sleep.enabled = b.sleep;
   auto scaled = [&](double factor) {
     std::vector<dem::Material> m = scene.materials;
     for (auto& x : m) {

@@ -26,7 +26,7 @@ struct BedSpec {
   double steps_per_contact = 20.0;   // time step of the deposition (the impact: run's own)
   double relax_damping = 0.0;        // 1/s: background drag once the column has fallen (0 = none)
   double stiffening_damping = -1.0;  // 1/s while re-stiffening; < 0: 10 x relax_damping
-  bool sleep = true;                 // settled grains sleep while the rest still falls
+  bool sleep = true;  // settled grains sleep while the rest still falls (the recorded beds did)
 };
 
 struct ProjectileSpec {

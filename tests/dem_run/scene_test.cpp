@@ -107,7 +107,7 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"bed.height=0.03"}, "exactly one of grains"},  // both grains and height
       {{"frobnicate=1"}, "frobnicate"},                // unknown table
       {{"sleep.enabled=3"}, "sleep.enabled"},          // wrong type
-      {{"bed.sleep=\"no\""}, "bed.sleep = \"no\""},      // wrong type
+      {{"bed.sleep=\"no\""}, "bed.sleep = \"no\""},    // wrong type
       {{"run.max_overlap=0.7"}, "run.max_overlap"},    // beyond small strain
       {{"run.hold=2e-3", "run.after_halt=1e-3"}, "run.after_halt = 0.001"},  // shorter than hold
       {{"run.after_halt=-1.0"}, "run.after_halt"},                           // negative
