@@ -106,20 +106,32 @@ std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
   return std::nullopt;
 }
 
+// Progress in a log file (stderr not a terminal): a plain line at most every --log-every seconds,
+// none under --quiet or without the option. One per stream of progress (the bed, each impact).
+class LogThrottle {
+ public:
+  explicit LogThrottle(const Arguments& a) : every_(a.quiet ? 0.0 : a.log_every) {}
+  bool due() {
+    if (!(every_ > 0.0)) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < every_) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  double every_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::path& dir,
                int threads, bool chatty, std::string& bed_path) {
-  auto last_log = std::chrono::steady_clock::now();
+  LogThrottle log(a);
   auto say = [&](const std::string& line) {
-    if (chatty) {
+    if (chatty)
       std::cerr << "\r\033[K" << line << std::flush;
-      return;
-    }
-    // A log file: a plain line every --log-every seconds, as the impacts do.
-    if (a.quiet || !(a.log_every > 0.0)) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_log).count() < a.log_every) return;
-    last_log = now;
-    std::cerr << line << std::endl;
+    else if (log.due())
+      std::cerr << line << std::endl;
   };
   if (std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path)) return std::move(*bed);
   Bed bed = prepare_bed(scene, threads, say);
@@ -352,13 +364,10 @@ int run(const Arguments& a) {
         p.particles > 0 ? fmt::format("  awake {}/{}", p.awake, p.particles) : std::string());
   };
   auto one = [&](double v0) -> std::string {
-    auto last_log = std::chrono::steady_clock::now();
+    LogThrottle log(a);
     auto progress = [&](const ImpactProgress& p) {
-      if (!chatty) {  // a log file: a plain line every --log-every seconds
-        if (a.quiet || !(a.log_every > 0.0)) return;
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last_log).count() < a.log_every) return;
-        last_log = now;
+      if (!chatty) {
+        if (!log.due()) return;
         std::lock_guard<std::mutex> lock(io_mutex);
         std::cerr << text(v0, p) << std::endl;
         return;
