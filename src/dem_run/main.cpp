@@ -26,6 +26,7 @@
 #include "src/dem_run/scene.hpp"
 #include "src/io/hdf5_handle.hpp"
 #include "src/io/input_error.hpp"
+#include "src/io/tool_main.hpp"
 
 namespace {
 
@@ -281,6 +282,9 @@ int run(const Arguments& a) {
     for (const auto& n : preset_names()) std::cout << n << "  " << preset_path(n) << '\n';
     return 0;
   }
+  if (!(a.log_every >= 0.0 && std::isfinite(a.log_every)))
+    throw InputError("--log-every", "", fmt::format("{}", a.log_every),
+                     "expected a number of seconds >= 0");
   const Scene scene = load_scene(a.scene, a.overrides);
   const int threads =
       a.threads > 0 ? a.threads
@@ -501,8 +505,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", a.quiet, "no progress line on stderr");
   app.add_option("--log-every", a.log_every,
                  "when stderr is not a terminal (a log file), a plain progress line every this "
-                 "many seconds (default: none)")
-      ->check(CLI::NonNegativeNumber);
+                 "many seconds (default: none)");
   app.add_option("--engine", a.engine,
                  "dem (this engine) or lammps: write a LAMMPS deck for the same scene and bed, run "
                  "it with lmp when on the PATH, and read the result back (docs/lammps.md)")
@@ -527,24 +530,6 @@ int main(int argc, char** argv) {
       "  dem_run s1 --engine lammps --ranks 2   # the same impacts on LAMMPS (MPI)\n"
       "  dem_run paper-D10 --bed results/paper/bed/bed.h5 --plan   # how long, before running\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
-    return run(a);
-  } catch (const InputError& e) {
-    std::cerr << "dem_run: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "dem_run: error: " << e.what() << '\n';
-    return 2;
-  } catch (const gi::dem::NumericalFailure& e) {
-    std::cerr << "dem_run: " << e.what() << '\n';
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "dem_run: failure: " << e.what() << '\n';
-    return 3;
-  }
+  if (const auto status = gi::io::parse_command_line(app, argc, argv)) return *status;
+  return gi::io::run_tool("dem_run", [&] { return run(a); });
 }

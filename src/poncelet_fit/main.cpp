@@ -17,6 +17,7 @@
 #include "models/form_registry.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
+#include "src/io/tool_main.hpp"
 #include "src/io/trace_file.hpp"
 #include "src/poncelet_fit/report.hpp"
 
@@ -221,26 +222,11 @@ int main(int argc, char** argv) {
       "  poncelet_fit trace.csv --route force\n"
       "  poncelet_fit --list-forms\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto status = gi::io::parse_command_line(app, argc, argv)) return *status;
   if (a.list_forms) {
     list_forms();
     return 0;
   }
   std::vector<std::string> command(argv, argv + argc);
-  try {
-    return run(a, command);
-  } catch (const InputError& e) {
-    std::cerr << "poncelet_fit: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "poncelet_fit: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "poncelet_fit: numerical failure: " << e.what() << '\n';
-    return 3;
-  }
+  return gi::io::run_tool("poncelet_fit", [&] { return run(a, command); });
 }

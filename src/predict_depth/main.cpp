@@ -15,6 +15,7 @@
 #include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
 #include "src/io/model_file.hpp"
+#include "src/io/tool_main.hpp"
 #include "src/predict_depth/prediction.hpp"
 
 namespace {
@@ -214,21 +215,6 @@ int main(int argc, char** argv) {
       "Example:\n  predict_depth data/models/example-two-regime.json --v0-range 1:10:10\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0; bad options exit 2
-  }
-  try {
-    return run(a);
-  } catch (const InputError& e) {
-    std::cerr << "predict_depth: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "predict_depth: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "predict_depth: numerical failure: " << e.what() << '\n';
-    return 3;
-  }
+  if (const auto status = gi::io::parse_command_line(app, argc, argv)) return *status;
+  return gi::io::run_tool("predict_depth", [&] { return run(a); });
 }

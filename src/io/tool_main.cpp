@@ -1,0 +1,97 @@
+#include "src/io/tool_main.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "src/io/input_error.hpp"
+
+namespace gi::io {
+
+namespace {
+// Length of the valid UTF-8 sequence starting at s[i], or 0.
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = byte(i);
+  std::size_t n = 0;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2;
+  else if (c >= 0xE0 && c <= 0xEF)
+    n = 3;
+  else if (c >= 0xF0 && c <= 0xF4)
+    n = 4;
+  else
+    return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+  return n;
+}
+}  // namespace
+
+std::string printable(std::string_view text, std::size_t limit) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    if (out.size() >= limit) {
+      out += "...";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\n' || c == '\t' || c == '\r') {
+      out += ' ';
+      ++i;
+    } else if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+      ++i;
+    } else if (const std::size_t n = c >= 0x80 ? utf8_length(text, i) : 0; n > 0) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << fmt::format("{}: error: {} (see {} --help)\n", app.get_name(),
+                             printable(e.what()), app.get_name());
+    return 2;
+  }
+  return std::nullopt;
+}
+
+int run_tool(std::string_view tool, const std::function<int()>& body) {
+  int status = 0;
+  try {
+    status = body();
+  } catch (const InputError& e) {
+    std::cerr << fmt::format("{}: error: {}\n", tool, printable(e.what()));
+    status = 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << fmt::format("{}: error: {}\n", tool, printable(e.what()));
+    status = 2;
+  } catch (const std::exception& e) {
+    const std::string what = printable(e.what());
+    const bool named = what.rfind("numerical failure", 0) == 0;  // the DEM engine's own words
+    std::cerr << fmt::format("{}: {}{}\n", tool, named ? "" : "numerical failure: ", what);
+    status = 3;
+  }
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << fmt::format(
+        "{}: error: standard output: writing failed (disk full, or a closed pipe?)\n", tool);
+    return status == 0 ? 2 : status;
+  }
+  return status;
+}
+
+}  // namespace gi::io
