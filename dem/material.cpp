@@ -6,16 +6,19 @@
 
 namespace gi::dem {
 
-std::string material_problem(const Material& m) {
-  if (!(m.density > 0.0) || !std::isfinite(m.density))
-    return "density must be a positive number (kg/m^3)";
-  if (!(m.youngs_modulus > 0.0) || !std::isfinite(m.youngs_modulus))
-    return "youngs_modulus must be a positive number (Pa)";
+std::vector<MaterialProblem> material_problems(const Material& m) {
+  std::vector<MaterialProblem> out;
+  auto in = [&](const char* key, double x, double lower, double upper, const char* expected) {
+    if (!(x >= lower && x <= upper)) out.push_back({key, x, expected});
+  };
+  in("density", m.density, 1.0, 1e5, "expected a density in [1, 1e5] kg/m^3");
+  in("youngs_modulus", m.youngs_modulus, 1e3, 1e13, "expected a Young's modulus in [1e3, 1e13] Pa");
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
-    return "poisson_ratio must lie in (-1, 0.5)";
-  if (!(m.friction >= 0.0) || !std::isfinite(m.friction)) return "friction must be >= 0";
-  if (!(m.restitution > 0.0 && m.restitution <= 1.0)) return "restitution must lie in (0, 1]";
-  return {};
+    out.push_back({"poisson_ratio", m.poisson_ratio, "expected a Poisson ratio in (-1, 0.5)"});
+  in("friction", m.friction, 0.0, 10.0, "expected a friction coefficient in [0, 10]");
+  in("restitution", m.restitution, 0.01, 1.0,
+     "expected a restitution coefficient in [0.01, 1]");
+  return out;
 }
 
 namespace {
@@ -74,9 +77,10 @@ MaterialTable::MaterialTable(std::vector<Material> materials) : materials_(std::
   const int n = count();
   pairs_.resize(static_cast<std::size_t>(n * n));
   for (int a = 0; a < n; ++a) {
-    const std::string problem = material_problem(materials_[a]);
-    if (!problem.empty())
-      throw std::invalid_argument("material '" + materials_[a].name + "': " + problem);
+    const auto problems = material_problems(materials_[a]);
+    if (!problems.empty())
+      throw std::invalid_argument("material '" + materials_[a].name + "': " + problems[0].key +
+                                  ": " + problems[0].expected);
   }
   for (int a = 0; a < n; ++a)
     for (int b = a; b < n; ++b) {

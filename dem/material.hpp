@@ -14,17 +14,26 @@
 
 namespace gi::dem {
 
+// The ranges are those of real grains and projectiles (a soft gel to diamond), wide but bounded
+// so that the time step and the damping stay finite: material_problems() checks them.
 struct Material {
   std::string name;
-  double density = 0.0;         // kg/m^3
-  double youngs_modulus = 0.0;  // Pa
+  double density = 0.0;         // kg/m^3, [1, 1e5]
+  double youngs_modulus = 0.0;  // Pa, [1e3, 1e13]
   double poisson_ratio = 0.0;   // (−1, 0.5)
-  double friction = 0.0;        // Coulomb μ ≥ 0
-  double restitution = 1.0;     // e in (0, 1]
+  double friction = 0.0;        // Coulomb μ, [0, 10]
+  double restitution = 1.0;     // e, [0.01, 1]
 };
 
-// Empty when the material is physical, else a sentence naming the first bad property.
-std::string material_problem(const Material& m);
+// One property out of its range: the key ("density"), its value and what is expected.
+struct MaterialProblem {
+  std::string key;
+  double value;
+  std::string expected;
+};
+// Every property of `m` out of its range; empty when the material is physical. The one check
+// of a material: the scene reader reports these against its keys, MaterialTable throws on them.
+std::vector<MaterialProblem> material_problems(const Material& m);
 
 // Damping coefficient α of F_d = α √(m* k_n) ξ^{1/4} ξ̇ that gives restitution e for a Hertz
 // collision with the normal force clamped at zero (no attraction). α(1) = 0. Solves the

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "fitting/levenberg_marquardt.hpp"
@@ -720,18 +721,34 @@ std::vector<std::string> FitOptions::validate() const {
     for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
     return s;
   };
+  // Named as the tools' options are (poncelet_fit --global-evals ...). Every budget is bounded,
+  // so that a fit always ends.
+  auto number = [](double x) { return (std::ostringstream() << x).str(); };
   if (!known(global_algorithms(), global.algorithm))
     errors.push_back("global = " + global.algorithm + ": expected one of " +
                      list(global_algorithms()));
   if (!known(local_search_algorithms(), local.algorithm))
     errors.push_back("local = " + local.algorithm + ": expected one of " +
                      list(local_search_algorithms()));
-  if (global.max_evaluations < 1) errors.push_back("global evaluations: must be >= 1");
-  if (local.max_evaluations < 1) errors.push_back("local evaluations: must be >= 1");
-  if (!(rtol > 0.0 && rtol < 1.0)) errors.push_back("rtol: must be in (0, 1)");
-  if (!(search_rtol > 0.0 && search_rtol < 1.0)) errors.push_back("search rtol: must be in (0, 1)");
-  if (search_samples < 2) errors.push_back("search samples: must be >= 2");
-  if (!(weight_z >= 0.0) || !(weight_v >= 0.0)) errors.push_back("weights: must be >= 0");
+  if (!(global.max_evaluations >= 1 && global.max_evaluations <= 10000000))
+    errors.push_back("global-evals = " + number(global.max_evaluations) + ": must be in [1, 1e7]");
+  if (!(local.max_evaluations >= 1 && local.max_evaluations <= 10000000))
+    errors.push_back("local-evals = " + number(local.max_evaluations) + ": must be in [1, 1e7]");
+  if (!(rtol >= 1e-14 && rtol <= 0.1))
+    errors.push_back("rtol = " + number(rtol) + ": must be in [1e-14, 0.1]");
+  if (!(search_rtol >= 1e-14 && search_rtol <= 0.1))
+    errors.push_back("search-rtol = " + number(search_rtol) + ": must be in [1e-14, 0.1]");
+  if (!(search_samples >= 2 && search_samples <= 1000000))
+    errors.push_back("search-samples = " + number(double(search_samples)) +
+                     ": must be in [2, 1e6]");
+  if (!(force_points >= 2 && force_points <= 1000000))
+    errors.push_back("force-points = " + number(double(force_points)) + ": must be in [2, 1e6]");
+  if (!(weight_z == 0.0 || (weight_z >= 1e-9 && weight_z <= 1e3)))
+    errors.push_back("weight-z = " + number(weight_z) +
+                     ": must be 0 (the trace's depth) or a length in [1e-9, 1e3] m");
+  if (!(weight_v == 0.0 || (weight_v >= 1e-9 && weight_v <= 1e4)))
+    errors.push_back("weight-v = " + number(weight_v) +
+                     ": must be 0 (the trace's v0) or a speed in [1e-9, 1e4] m/s");
   return errors;
 }
 
@@ -771,8 +788,14 @@ std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOpt
       if (progress) progress(fits.size() + 1, total, family.label());
       fits.push_back(fit_family(traces, std::move(family), options));
     }
+  // A candidate whose misfit is not a number is never ranked above one whose misfit is.
+  const auto key = [](const CandidateFit& c) {
+    return std::isfinite(c.bic) ? c.bic : std::numeric_limits<double>::infinity();
+  };
   std::stable_sort(fits.begin(), fits.end(),
-                   [](const CandidateFit& a, const CandidateFit& b) { return a.bic < b.bic; });
+                   [&](const CandidateFit& a, const CandidateFit& b) { return key(a) < key(b); });
+  if (!std::isfinite(fits.front().bic))
+    throw std::runtime_error("no candidate has a finite misfit on these traces");
   return fits;
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "models/poncelet_model.hpp"
 
 namespace gi::fitting {
 
@@ -11,12 +14,26 @@ double Trace::max_depth() const {
   return d;
 }
 
+namespace {
+// Bounds on the samples, so that the misfit of any model stays finite: the models' own ranges
+// (models/poncelet_model.hpp) for mass, g and speeds, and these for the rest.
+constexpr double kLength = 1e3;  // |z|, m
+constexpr double kTime = 1e6;    // t, s
+constexpr double kForce = 1e12;  // |F|, N
+using models::describe;
+using models::kGravityRange;
+using models::kMassRange;
+using models::kSpeedRange;
+}  // namespace
+
 std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows) {
   std::vector<TraceProblem> out;
-  if (!(trace.mass > 0.0) || !std::isfinite(trace.mass))
-    out.push_back({0, "mass", trace.mass, "the projectile mass: a finite number > 0 (kg)"});
-  if (!(trace.v0 > 0.0) || !std::isfinite(trace.v0))
-    out.push_back({0, "v0", trace.v0, "the impact speed: a finite number > 0 (m/s)"});
+  if (!kMassRange.contains(trace.mass))
+    out.push_back({0, "mass", trace.mass, "the projectile mass " + describe(kMassRange, "kg")});
+  if (!(kSpeedRange.contains(trace.v0) && trace.v0 > 0.0))
+    out.push_back({0, "v0", trace.v0, "the impact speed, > 0 and " + describe(kSpeedRange, "m/s")});
+  if (!kGravityRange.contains(trace.gravity))
+    out.push_back({0, "g", trace.gravity, "gravity " + describe(kGravityRange, "m/s^2")});
   const std::size_t n = trace.t.size();
   if (trace.z.size() != n) out.push_back({0, "z", double(trace.z.size()), "as many values as t"});
   if (trace.has_speed() && trace.v.size() != n)
@@ -27,24 +44,60 @@ std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows) 
     out.push_back({0, "t", double(n),
                    "at least " + std::to_string(min_rows) + " rows (more rows than parameters)"});
   if (!out.empty()) return out;
-  auto finite = [&](const std::vector<double>& column, const char* name) {
+  auto bounded = [&](const std::vector<double>& column, const char* name, double bound,
+                     const char* unit) {
     for (std::size_t i = 0; i < column.size(); ++i)
-      if (!std::isfinite(column[i])) {
-        out.push_back({i + 1, name, column[i], "a finite number"});
+      if (!(std::abs(column[i]) <= bound)) {
+        std::ostringstream o;
+        o << "a finite number of magnitude at most " << bound << " " << unit;
+        out.push_back({i + 1, name, column[i], o.str()});
         return;
       }
   };
-  finite(trace.t, "t");
-  finite(trace.z, "z");
-  finite(trace.v, "v");
-  finite(trace.F, "F");
+  bounded(trace.t, "t", kTime, "s");
+  bounded(trace.z, "z", kLength, "m");
+  bounded(trace.v, "v", kSpeedRange.upper, "m/s");
+  bounded(trace.F, "F", kForce, "N");
+  if (!out.empty()) return out;
   for (std::size_t i = 1; i < n; ++i)
     if (!(trace.t[i] > trace.t[i - 1])) {
       out.push_back({i + 1, "t", trace.t[i],
                      "time strictly increasing (the previous row has t = " +
                          std::to_string(trace.t[i - 1]) + ")"});
-      break;
+      return out;
     }
+  // The motion: a fit needs more moving samples than parameters, and a projectile that goes
+  // down (z positive downward).
+  // A nanometre and a nanosecond: below, no solver resolves the motion.
+  if (!(trace.max_depth() >= 1e-9)) {
+    out.push_back({0, "z", trace.max_depth(),
+                   "a projectile that goes at least 1e-9 m below the surface (z > 0 downward, "
+                   "z = 0 at first contact, in m)"});
+    return out;
+  }
+  if (!(trace.t.back() - trace.t.front() >= 1e-9)) {
+    out.push_back({0, "t", trace.t.back() - trace.t.front(),
+                   "a trace that lasts at least 1e-9 s (t in s)"});
+    return out;
+  }
+  // v0 is the speed at first contact (t = 0): a trace that starts there says what it is.
+  if (trace.has_speed() && trace.t.front() == 0.0 &&
+      !(std::abs(trace.v.front() - trace.v0) <=
+        0.5 * std::max(std::abs(trace.v0), std::abs(trace.v.front())))) {
+    out.push_back({0, "v0", trace.v0,
+                   "the speed at first contact: the first sample (t = 0) has v = " +
+                       (std::ostringstream() << trace.v.front()).str() +
+                       " m/s, more than 50 % away (v positive downward, in m/s)"});
+    return out;
+  }
+  const std::size_t moving = rest_index(trace);
+  if (moving < min_rows)
+    out.push_back({0, "v0", trace.v0,
+                   "a trace with at least " + std::to_string(min_rows) +
+                       " samples before the projectile comes to rest (speed <= 1e-3 v0); this "
+                       "one has " +
+                       std::to_string(moving) +
+                       " (is v0 the speed of the first sample, and v in m/s, downward?)"});
   return out;
 }
 

@@ -31,8 +31,9 @@ struct TraceProblem {
   std::string expected;
 };
 
-// Every check a fit relies on: positive finite mass and v0, equal column lengths, at least
-// `min_rows` samples, finite values, strictly increasing time. Empty when usable.
+// Every check a fit relies on: mass, v0 and g in their physical ranges, equal column lengths,
+// values finite and within physical bounds, strictly increasing time, a projectile that goes
+// down, and at least `min_rows` samples before it comes to rest. Empty when usable.
 std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows);
 
 // At most `count` samples, evenly spaced in index, always keeping the first and the last.

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <exception>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -97,7 +98,8 @@ void error_handler(int, const char*, const char*, char* msg, void* user) {
 std::vector<std::string> CvodeOptions::validate() const {
   std::vector<std::string> errors;
   if (!(rel_tol >= 1e-15 && rel_tol <= 0.1))
-    errors.push_back("rtol = " + std::to_string(rel_tol) + ": must be in [1e-15, 0.1]");
+    errors.push_back("rtol = " + (std::ostringstream() << rel_tol).str() +
+                     ": must be in [1e-15, 0.1]");
   if (!(depth_abs_tol >= 0.0) || !(speed_abs_tol >= 0.0))
     errors.push_back("atol: must be >= 0 (0 selects the default)");
   if (max_steps < 1) errors.push_back("max_steps: must be >= 1");

@@ -40,12 +40,16 @@ void describe_form(std::ostringstream& out, const ParametricForm& form) {
 }
 }  // namespace
 
+std::string describe(PhysicalRange range, std::string_view unit) {
+  return "in [" + number(range.lower) + ", " + number(range.upper) + "] " + std::string(unit);
+}
+
 std::vector<std::string> PonceletModel::validate() const {
   std::vector<std::string> errors;
-  if (!(std::isfinite(mass) && mass > 0.0))
-    errors.push_back("mass = " + number(mass) + ": must be > 0 (kg)");
-  if (!(std::isfinite(gravity) && gravity >= 0.0))
-    errors.push_back("g = " + number(gravity) + ": must be >= 0 (m/s^2)");
+  if (!kMassRange.contains(mass))
+    errors.push_back("mass = " + number(mass) + ": must be " + models::describe(kMassRange, "kg"));
+  if (!kGravityRange.contains(gravity))
+    errors.push_back("g = " + number(gravity) + ": must be " + models::describe(kGravityRange, "m/s^2"));
   if (!h) errors.push_back("h: missing");
   if (!f) errors.push_back("f: missing");
   if (h)

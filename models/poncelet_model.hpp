@@ -20,9 +20,22 @@
 
 namespace gi::models {
 
+// The physical ranges the toolkit works in: wide (a grain of dust to a lander, a slow drop to a
+// penetrator, a centrifuge's gravity) but bounded, so that every solve and every misfit stays
+// finite and ends. Models, traces and the tools' options are checked against these.
+struct PhysicalRange {
+  double lower, upper;
+  bool contains(double x) const { return x >= lower && x <= upper; }
+};
+inline constexpr PhysicalRange kMassRange{1e-9, 1e6};    // projectile mass, kg
+inline constexpr PhysicalRange kGravityRange{0.0, 1e4};  // m/s^2
+inline constexpr PhysicalRange kSpeedRange{0.0, 1e4};    // impact speed and |v|, m/s
+// "in [1e-09, 1e+06] kg"
+std::string describe(PhysicalRange range, std::string_view unit);
+
 struct PonceletModel {
-  double mass = 0.0;      // kg, > 0
-  double gravity = 9.81;  // m/s^2, >= 0
+  double mass = 0.0;      // kg, in kMassRange
+  double gravity = 9.81;  // m/s^2, in kGravityRange
   std::unique_ptr<VelocityDrag> h;
   std::unique_ptr<DepthResistance> f;
 

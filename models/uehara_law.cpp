@@ -1,21 +1,26 @@
 #include "models/uehara_law.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace gi::models {
 
 std::vector<std::string> UeharaMaterial::validate() const {
   std::vector<std::string> errors;
-  auto positive = [&](double x, const char* name, const char* unit) {
-    if (!(std::isfinite(x) && x > 0.0))
-      errors.push_back(std::string(name) + " = " + std::to_string(x) + ": must be > 0 (" + unit +
-                       ")");
+  // Ranges of real grains and projectiles, so that the depth is finite.
+  auto in = [&](double x, const char* name, double lower, double upper, const char* unit) {
+    if (!(x >= lower && x <= upper)) {
+      std::ostringstream o;
+      o << name << " = " << x << ": must be in [" << lower << ", " << upper << "] (" << unit
+        << ")";
+      errors.push_back(o.str());
+    }
   };
-  positive(friction, "mu", "-");
-  positive(projectile_density, "rho_p", "kg/m^3");
-  positive(grain_density, "rho_g", "kg/m^3");
-  positive(diameter, "D", "m");
+  in(friction, "mu", 1e-3, 10.0, "-");
+  in(projectile_density, "rho_p", 1.0, 1e5, "kg/m^3");
+  in(grain_density, "rho_g", 1.0, 1e5, "kg/m^3");
+  in(diameter, "diameter", 1e-6, 1e3, "m");
   return errors;
 }
 

@@ -3,6 +3,7 @@
 add_library(gi_io
   io/input_error.cpp
   io/atomic_file.cpp
+  io/checked_file.cpp
   io/model_file.cpp
   io/hdf5_handle.cpp
   io/trace_file.cpp

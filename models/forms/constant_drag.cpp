@@ -7,7 +7,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"h", "kg/m", 0.0, std::numeric_limits<double>::infinity(), false,
+    ParameterSpec{"h", "kg/m", 0.0, 1e6, false,
                   "inertial drag coefficient", true}};
 }
 

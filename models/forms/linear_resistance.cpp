@@ -9,7 +9,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"k", "N/m", 0.0, std::numeric_limits<double>::infinity(), false,
+    ParameterSpec{"k", "N/m", 0.0, 1e12, false,
                   "depth stiffness of the resistance", true}};
 }
 

@@ -9,7 +9,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"k", "N/m^2", 0.0, std::numeric_limits<double>::infinity(), false,
+    ParameterSpec{"k", "N/m^2", 0.0, 1e15, false,
                   "curvature of the resistance", true}};
 }
 

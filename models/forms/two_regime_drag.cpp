@@ -6,11 +6,10 @@
 namespace gi::models {
 
 namespace {
-constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr std::array<ParameterSpec, 3> specs = {
-    ParameterSpec{"h1", "kg/m", 0.0, inf, false, "drag coefficient above the switch depth", true},
-    ParameterSpec{"h2", "kg/m", 0.0, inf, false, "drag coefficient below the switch depth", true},
-    ParameterSpec{"z_s", "m", 0.0, inf, false, "switch depth between the two regimes"}};
+    ParameterSpec{"h1", "kg/m", 0.0, 1e6, false, "drag coefficient above the switch depth", true},
+    ParameterSpec{"h2", "kg/m", 0.0, 1e6, false, "drag coefficient below the switch depth", true},
+    ParameterSpec{"z_s", "m", 0.0, 1e3, false, "switch depth between the two regimes"}};
 }  // namespace
 
 TwoRegimeDrag::TwoRegimeDrag(double h1, double h2, double switch_depth) : VelocityDrag(3) {

@@ -313,24 +313,9 @@ Bed prepare_bed(const Scene& scene, int threads, const Progress& progress) {
 Bed import_bed_text(const Scene& scene, const std::string& path) {
   Bed bed;
   bed.origin = "imported from " + path;
-  for (const auto& g : io::read_bed_text(path)) {
-    // A settled bed from a soft-contact engine presses its outer grains into the walls and the
-    // floor by a small elastic overlap (1e-8 m in ../shared/data/s1-bed.txt): accept up to 1 % of
-    // the radius, which the contact law resolves; a grain further out is not inside the box.
-    const double slack = 0.01 * g.radius;
-    if (g.x - g.radius < -slack || g.y - g.radius < -slack || g.z - g.radius < -slack ||
-        g.x + g.radius > scene.box_x + slack || g.y + g.radius > scene.box_y + slack) {
-      std::ostringstream v;
-      v << "(" << g.x << ", " << g.y << ", " << g.z << ") radius " << g.radius;
-      throw io::InputError(path, "grain", v.str(),
-                           "expected grains inside the scene's container [0, " +
-                               std::to_string(scene.box_x) + "] x [0, " +
-                               std::to_string(scene.box_y) +
-                               "] m above the floor z = 0 (overlapping a wall by at most 1% of "
-                               "the radius)");
-    }
+  for (const auto& g : io::read_bed_text(path))
     bed.grains.push_back({{g.x, g.y, g.z}, {}, {}, g.radius, scene.bed_material, true});
-  }
+  check_particles(scene, bed.grains, path, "grain");
   bed.stats = measure_bed(scene, bed.grains);
   return bed;
 }
@@ -353,9 +338,8 @@ std::string bed_key(const Scene& scene) {
 
 void write_bed(const std::string& path, const Bed& bed, const Scene& scene) {
   namespace h5 = io::hdf5;
-  io::write_by_rename(path, [&](const std::string& temporary) {
+  h5::write_file(path, [&](const h5::Handle& file) {
     {
-      auto file = h5::create(temporary);
       const std::size_t n = bed.grains.size();
       std::vector<double> x(3 * n), r(n);
       std::vector<std::int64_t> mat(n);
@@ -438,23 +422,34 @@ Bed read_bed(const std::string& path) {
     if (cols != 3 || r.size() != rows || m.size() != rows)
       throw io::InputError(path, "grains", "",
                            "expected position (N x 3), radius (N) and material (N)");
-    for (std::size_t k = 0; k < rows; ++k)
+    for (std::size_t k = 0; k < rows; ++k) {
+      if (m[k] < 0 || m[k] > 1000000)
+        throw io::InputError(path, "grains/material", std::to_string(m[k]),
+                             "expected (grain " + std::to_string(k) + ") a material index >= 0");
       bed.grains.push_back(
           {{x[3 * k], x[3 * k + 1], x[3 * k + 2]}, {}, {}, r[k], static_cast<int>(m[k]), true});
+    }
     bed.stats.grains = rows;
-    bed.stats.height = h5::read_double_attribute(file, "height");
-    bed.stats.packing_fraction = h5::read_double_attribute(file, "packing_fraction");
-    bed.stats.packing_fraction_error = h5::read_double_attribute(file, "packing_fraction_error");
-    bed.stats.coordination_mean = h5::read_double_attribute(file, "coordination_mean");
+    // Every number that the tool prints or writes again must be one.
+    auto number = [&](const char* name) {
+      const double value = h5::read_double_attribute(file, name);
+      if (!(std::abs(value) <= 1e6))
+        throw io::InputError(path, name, (std::ostringstream() << value).str(),
+                             "expected a finite number of magnitude at most 1e6");
+      return value;
+    };
+    bed.stats.height = number("height");
+    bed.stats.packing_fraction = number("packing_fraction");
+    bed.stats.packing_fraction_error = number("packing_fraction_error");
+    bed.stats.coordination_mean = number("coordination_mean");
     for (auto c : h5::read_int_vector(file, "coordination_histogram"))
       bed.stats.coordination.push_back(c);
-    bed.settle_time = h5::read_double_attribute(file, "settle_time");
-    bed.softening = h5::read_double_attribute(file, "softening");
-    bed.deposition_restitution = h5::read_double_attribute(file, "deposition_restitution");
-    bed.relax_damping = h5::read_double_attribute(file, "relax_damping");
-    bed.stiffening_damping = h5::has_attribute(file, "stiffening_damping")
-                                 ? h5::read_double_attribute(file, "stiffening_damping")
-                                 : 0.0;
+    bed.settle_time = number("settle_time");
+    bed.softening = number("softening");
+    bed.deposition_restitution = number("deposition_restitution");
+    bed.relax_damping = number("relax_damping");
+    bed.stiffening_damping =
+        h5::has_attribute(file, "stiffening_damping") ? number("stiffening_damping") : 0.0;
     bed.origin = h5::read_string_attribute(file, "origin");
     bed.has_springs = h5::exists(file, "springs");
     if (bed.has_springs) {
@@ -485,6 +480,14 @@ Bed read_bed(const std::string& path) {
                                      ") a grain touching grain " + std::to_string(a[k]) +
                                      "; the springs do not belong to these positions");
         }
+        // A tangential spring is stretched by a fraction of the grain's size, never more.
+        const double stretch = std::sqrt(shear[3 * k] * shear[3 * k] +
+                                         shear[3 * k + 1] * shear[3 * k + 1] +
+                                         shear[3 * k + 2] * shear[3 * k + 2]);
+        if (!(stretch <= r[static_cast<std::size_t>(a[k])]))
+          throw io::InputError(path, "springs/shear", (std::ostringstream() << stretch).str(),
+                               "expected (record " + std::to_string(k) +
+                                   ") a spring stretched by less than its grain's radius (m)");
         bed.springs.push_back({static_cast<std::uint32_t>(a[k]),
                                partner[k],
                                {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}});

@@ -6,11 +6,12 @@
 #include <fstream>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <type_traits>
 
 #include "dem/binary_archive.hpp"
 #include "dem/impact_setup.hpp"
-#include "src/io/atomic_file.hpp"
+#include "src/io/checked_file.hpp"
 #include "src/io/input_error.hpp"
 
 namespace gi::dem_run {
@@ -91,6 +92,8 @@ Snapshot take_snapshot(const dem::Engine& e, double time, double axis_y, double 
 }
 
 constexpr std::uint64_t kImpactMagic = 0x4749494d50434b32ull;  // "GIIMPCK2"
+// The payload's layout; raise it whenever Loop, the trace or Engine::save changes.
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 // Everything an impact needs to continue: the loop's own state, the trace so far and the engine.
 struct Loop {
@@ -102,28 +105,25 @@ struct Loop {
 
 void save_checkpoint(const std::string& path, const Loop& loop, const ImpactResult& r,
                      const dem::Engine& e) {
-  io::write_by_rename(path, [&](const std::string& tmp) {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    dem::BinaryWriter w(o);
-    w.pod(kImpactMagic), w.pod(loop);
-    w.pod(r.v0), w.pod(r.mass), w.pod(r.diameter), w.pod(r.dt), w.pod(r.particles);
-    w.vec(r.t), w.vec(r.z), w.vec(r.v), w.vec(r.F), w.vec(r.contacts);
-    w.pod(static_cast<std::uint64_t>(r.snapshots.size()));
-    for (const Snapshot& s : r.snapshots)
-      w.pod(s.time), w.vec(s.particles), w.vec(s.forces), w.vec(s.asleep), w.vec(s.contacts);
-    e.save(o);
-    w.pod(kImpactMagic);
-    if (!o) throw std::runtime_error("cannot write the checkpoint");
-  });
+  std::ostringstream o(std::ios::binary);
+  dem::BinaryWriter w(o);
+  w.pod(loop);
+  w.pod(r.v0), w.pod(r.mass), w.pod(r.diameter), w.pod(r.dt), w.pod(r.particles);
+  w.vec(r.t), w.vec(r.z), w.vec(r.v), w.vec(r.F), w.vec(r.contacts);
+  w.pod(static_cast<std::uint64_t>(r.snapshots.size()));
+  for (const Snapshot& s : r.snapshots)
+    w.pod(s.time), w.vec(s.particles), w.vec(s.forces), w.vec(s.asleep), w.vec(s.contacts);
+  e.save(o);
+  if (!o) throw std::runtime_error("cannot serialise the checkpoint");
+  io::write_checked_file(path, kImpactMagic, kCheckpointVersion, o.str());
 }
 
 dem::Engine load_checkpoint(const std::string& path, double v0, Loop& loop, ImpactResult& r) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::InputError(path + ": cannot open the checkpoint");
+  // The checksum has been verified: what follows reads a file this tool wrote whole.
+  std::istringstream in(io::read_checked_file(path, kImpactMagic, kCheckpointVersion),
+                        std::ios::binary);
   try {
     dem::BinaryReader rd(in);
-    if (rd.pod<std::uint64_t>() != kImpactMagic)
-      throw std::runtime_error("not an impact checkpoint");
     loop = rd.pod<Loop>();
     r.v0 = rd.pod<double>(), r.mass = rd.pod<double>(), r.diameter = rd.pod<double>(),
     r.dt = rd.pod<double>();
@@ -135,7 +135,11 @@ dem::Engine load_checkpoint(const std::string& path, double v0, Loop& loop, Impa
       s.time = rd.pod<double>(), rd.vec(s.particles), rd.vec(s.forces), rd.vec(s.asleep),
       rd.vec(s.contacts);
     dem::Engine e = dem::Engine::load(in);
-    if (rd.pod<std::uint64_t>() != kImpactMagic) throw std::runtime_error("corrupt end marker");
+    if (loop.proj >= e.size())
+      throw std::runtime_error("its projectile index " + std::to_string(loop.proj) +
+                               " is not one of its " + std::to_string(e.size()) + " particles");
+    if (in.peek() != std::char_traits<char>::eof())
+      throw std::runtime_error("bytes left over after the engine's state");
     return e;
   } catch (const io::InputError&) {
     throw;

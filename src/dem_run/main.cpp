@@ -24,6 +24,7 @@
 #include "src/dem_run/lammps.hpp"
 #include "src/dem_run/output.hpp"
 #include "src/dem_run/scene.hpp"
+#include "src/io/atomic_file.hpp"
 #include "src/io/hdf5_handle.hpp"
 #include "src/io/input_error.hpp"
 #include "src/io/tool_main.hpp"
@@ -87,8 +88,11 @@ std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
   std::string given = a.bed.empty() ? scene.bed.file : a.bed;
   if (!given.empty()) {
     bed_path = given;
-    if (has_suffix(given, ".h5") || has_suffix(given, ".hdf5")) return read_bed(given);
-    return import_bed_text(scene, given);
+    if (!has_suffix(given, ".h5") && !has_suffix(given, ".hdf5"))
+      return import_bed_text(scene, given);
+    Bed bed = read_bed(given);
+    check_particles(scene, bed.grains, given, "grain");
+    return bed;
   }
   bed_path = (dir / "bed.h5").string();
   if (std::filesystem::exists(bed_path)) {
@@ -161,9 +165,9 @@ ImpactLayout impact_layout(std::size_t particles, const Scene& scene, std::size_
 
 void check_speeds(const std::vector<double>& speeds) {
   for (double v0 : speeds)
-    if (!(v0 > 0.0) || !std::isfinite(v0))
+    if (!(v0 > 0.0 && v0 <= kFastestImpact))
       throw InputError("--speeds", "", fmt::format("{}", v0),
-                       "expected positive impact speeds (m/s)");
+                       "expected impact speeds in (0, 1e3] m/s");
 }
 
 std::string hours(double seconds) {
@@ -285,7 +289,20 @@ int run(const Arguments& a) {
   if (!(a.log_every >= 0.0 && std::isfinite(a.log_every)))
     throw InputError("--log-every", "", fmt::format("{}", a.log_every),
                      "expected a number of seconds >= 0");
+  if (!(a.threads >= 0 && a.threads <= 4096))
+    throw InputError("--threads", "", std::to_string(a.threads), "expected 0 (all cores) to 4096");
+  if (!(a.ranks >= 1 && a.ranks <= 4096))
+    throw InputError("--ranks", "", std::to_string(a.ranks), "expected 1 to 4096");
+  if (!(a.checkpoint_every >= 0.0 && std::isfinite(a.checkpoint_every)))
+    throw InputError("--checkpoint-every", "", fmt::format("{}", a.checkpoint_every),
+                     "expected seconds >= 0 (0: never)");
+  if (!(a.stop_at >= 0.0 && std::isfinite(a.stop_at)))
+    throw InputError("--stop-at", "", fmt::format("{}", a.stop_at),
+                     "expected a time >= 0 after first contact (s; 0: none)");
+  if (a.engine != "dem" && a.engine != "lammps")
+    throw InputError("--engine", "", a.engine, "expected dem or lammps");
   const Scene scene = load_scene(a.scene, a.overrides);
+  if (!a.speeds.empty()) check_speeds(a.speeds);
   const int threads =
       a.threads > 0 ? a.threads
                     : (scene.run.threads > 0
@@ -303,11 +320,8 @@ int run(const Arguments& a) {
     check_speeds(speeds);
     return plan(a, scene, dir, threads, speeds);
   }
-  std::filesystem::create_directories(dir);
+  gi::io::make_output_directory(dir, a.output.empty() ? "output.directory" : "-o");
 
-  if (a.engine != "dem" && a.engine != "lammps")
-    throw InputError("--engine", "", a.engine, "expected dem or lammps");
-  if (a.ranks < 1) throw InputError("--ranks", "", std::to_string(a.ranks), "expected at least 1");
   if (a.no_run && a.import)
     throw InputError("--import", "", "", "expected either --no-run or --import, not both");
   if (a.engine == "lammps" && scene.explicit_particles())

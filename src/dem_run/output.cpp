@@ -27,8 +27,7 @@ std::vector<double> flatten(const std::vector<dem::Vec3>& v) {
 
 void write_impact(const std::string& path, const ImpactResult& r, const Scene& scene,
                   const ImpactFileInfo& info) {
-  io::write_by_rename(path, [&](const std::string& tmp) {
-    auto file = h5::create(tmp);
+  h5::write_file(path, [&](const h5::Handle& file) {
     h5::write_attribute(file, "mass", r.mass);
     h5::write_attribute(file, "diameter", r.diameter);
     h5::write_attribute(file, "v0", r.v0);
@@ -179,8 +178,7 @@ ParticleRun run_particles(const Scene& scene, int threads) {
 }
 
 void write_tracks(const std::string& path, const ParticleRun& run, const Scene& scene) {
-  io::write_by_rename(path, [&](const std::string& tmp) {
-    auto file = h5::create(tmp);
+  h5::write_file(path, [&](const h5::Handle& file) {
     h5::write_attribute(file, "dt", run.dt);
     h5::write_attribute(file, "steps", static_cast<double>(run.steps));
     if (run.engine == "dem_run") {  // LAMMPS's energies are not read back

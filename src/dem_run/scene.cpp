@@ -3,9 +3,12 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -44,10 +47,26 @@ class Reader {
     return *n;
   }
 
+  // No key takes inf or nan: every number is finite (a range check may then bound it further).
   double number(const std::string& k) {
     const toml::node& n = node(k);
-    if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) return *v;
+    if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) {
+      if (!std::isfinite(*v)) throw InputError(source_, key(k), show(n), "expected a finite number");
+      return *v;
+    }
     throw InputError(source_, key(k), show(n), "expected a number");
+  }
+  // A number in [lower, upper] (unit for the message).
+  double bounded(const std::string& k, double fallback, double lower, double upper,
+                 const std::string& unit) {
+    if (!has(k)) return fallback;
+    const double v = number(k);
+    if (!(v >= lower && v <= upper)) {
+      std::ostringstream expected;
+      expected << "expected a value in [" << lower << ", " << upper << "] " << unit;
+      throw InputError(source_, key(k), show(*table_.get(k)), expected.str());
+    }
+    return v;
   }
   double number(const std::string& k, double fallback) { return has(k) ? number(k) : fallback; }
   double positive(const std::string& k, const std::string& unit) {
@@ -60,14 +79,17 @@ class Reader {
   double positive(const std::string& k, const std::string& unit, double fallback) {
     return has(k) ? positive(k, unit) : fallback;
   }
-  long integer(const std::string& k, long fallback, long min) {
+  // An integer in [min, max]: never truncated into the type that holds it.
+  long integer(const std::string& k, long fallback, long min, long max) {
     if (!has(k)) return fallback;
     const toml::node& n = node(k);
     if (!n.is_integer()) throw InputError(source_, key(k), show(n), "expected an integer");
-    const long v = static_cast<long>(*n.value<std::int64_t>());
-    if (v < min)
-      throw InputError(source_, key(k), show(n), "expected an integer >= " + std::to_string(min));
-    return v;
+    const std::int64_t v = *n.value<std::int64_t>();
+    if (v < min || v > max)
+      throw InputError(source_, key(k), show(n),
+                       "expected an integer in [" + std::to_string(min) + ", " +
+                           std::to_string(max) + "]");
+    return static_cast<long>(v);
   }
   bool boolean(const std::string& k, bool fallback) {
     if (!has(k)) return fallback;
@@ -202,6 +224,75 @@ double Scene::particles_expected_speed() const {
   return std::max(speed, 0.1);
 }
 
+void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& particles,
+                     const std::string& source, const std::string& what) {
+  if (particles.empty()) throw InputError(source, "", "", "no " + what + "s; expected at least one");
+  const bool boxed = scene.box_x > 0.0;
+  auto where = [&](std::size_t k) { return what + " " + std::to_string(k); };
+  auto place = [](const dem::ParticleSpec& p) {
+    std::ostringstream v;
+    v << "(" << p.position.x << ", " << p.position.y << ", " << p.position.z << ") radius "
+      << p.radius;
+    return v.str();
+  };
+  double largest = 0.0;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const auto& p = particles[k];
+    const double r = p.radius;
+    if (!(std::abs(p.position.x) <= 1e3 && std::abs(p.position.y) <= 1e3 &&
+          std::abs(p.position.z) <= 1e3 && r > 0.0 && r < 1e3 && std::isfinite(norm(p.velocity)) &&
+          std::isfinite(norm(p.spin))))
+      throw InputError(source, where(k), place(p),
+                       "expected a position within 1e3 m of the origin, a radius in (0, 1e3) m "
+                       "and a finite velocity and spin");
+    if (p.material < 0 || p.material >= static_cast<int>(scene.materials.size()))
+      throw InputError(source, where(k) + " material", std::to_string(p.material),
+                       "expected a material index in [0, " +
+                           std::to_string(scene.materials.size()) + ") of the scene's materials");
+    const double slack = 0.01 * r;
+    if (boxed && (p.position.x - r < -slack || p.position.y - r < -slack ||
+                  p.position.z - r < -slack || p.position.x + r > scene.box_x + slack ||
+                  p.position.y + r > scene.box_y + slack))
+      throw InputError(source, where(k), place(p),
+                       "expected it inside the scene's container [0, " +
+                           (std::ostringstream() << scene.box_x).str() + "] x [0, " +
+                           (std::ostringstream() << scene.box_y).str() +
+                           "] m above the floor z = 0 (overlapping a wall by at most 1% of the "
+                           "radius)");
+    largest = std::max(largest, r);
+  }
+  // Overlaps, through cells as wide as the largest diameter: a pair that touches lies in
+  // neighbouring cells.
+  const double cell = 2.0 * largest;
+  auto index = [&](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> cells;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const auto& x = particles[k].position;
+    cells[{index(x.x), index(x.y), index(x.z)}].push_back(k);
+  }
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const auto& a = particles[k];
+    const std::array<std::int64_t, 3> c{index(a.position.x), index(a.position.y),
+                                        index(a.position.z)};
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (std::size_t j : it->second) {
+            if (j <= k) continue;
+            const auto& b = particles[j];
+            const double overlap = a.radius + b.radius - norm(a.position - b.position);
+            if (overlap > scene.run.max_overlap * std::min(a.radius, b.radius))
+              throw InputError(source, where(k) + " and " + where(j), place(a) + ", " + place(b),
+                               "expected them to overlap by at most run.max_overlap = " +
+                                   (std::ostringstream() << scene.run.max_overlap).str() +
+                                   " of the smaller radius");
+          }
+        }
+  }
+}
+
 Scene parse_scene(const std::string& text, const std::string& source,
                   const std::vector<std::string>& overrides) {
   toml::table root;
@@ -225,7 +316,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (const toml::table* t = top.subtable("scene")) {
     Reader r(*t, "scene", source);
     sc.name = r.string("name", "");
-    sc.seed = static_cast<unsigned long>(r.integer("seed", 1, 0));
+    sc.seed = static_cast<unsigned long>(r.integer("seed", 1, 0, std::int64_t{1} << 62));
     r.finish("name, seed");
   }
 
@@ -242,18 +333,13 @@ Scene parse_scene(const std::string& text, const std::string& source,
     Reader r(*v.as_table(), key, source);
     dem::Material m;
     m.name = name;
-    m.density = r.positive("density", "kg/m^3");
-    m.youngs_modulus = r.positive("youngs_modulus", "Pa");
+    m.density = r.number("density");
+    m.youngs_modulus = r.number("youngs_modulus");
     m.poisson_ratio = r.number("poisson_ratio");
-    if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
-      fail(source, key + ".poisson_ratio", m.poisson_ratio, "expected a value in (-1, 0.5)");
     m.friction = r.number("friction");
-    if (!(m.friction >= 0.0) || !std::isfinite(m.friction))
-      fail(source, key + ".friction", m.friction, "expected a friction coefficient >= 0");
     m.restitution = r.number("restitution");
-    if (!(m.restitution > 0.0 && m.restitution <= 1.0))
-      fail(source, key + ".restitution", m.restitution,
-           "expected a restitution coefficient in (0, 1]");
+    for (const auto& p : dem::material_problems(m))
+      fail(source, key + "." + p.key, p.value, p.expected);
     r.finish("density, youngs_modulus, poisson_ratio, friction, restitution");
     sc.materials.push_back(m);
     names.push_back(name);
@@ -282,22 +368,22 @@ Scene parse_scene(const std::string& text, const std::string& source,
       } else {
         sc.run.dt = r.number("dt");
         sc.run.adaptive_dt = false;
-        if (!(sc.run.dt > 0.0))
+        if (!(sc.run.dt >= 1e-11))  // shorter than the contact of two micron grains
           fail(source, "run.dt", sc.run.dt,
-               "expected \"auto\", \"adaptive\" or a positive time step (s)");
+               "expected \"auto\", \"adaptive\" or a time step >= 1e-11 s");
       }
     }
-    sc.run.steps_per_contact = r.positive("steps_per_contact", "steps", sc.run.steps_per_contact);
+    sc.run.steps_per_contact =
+        r.bounded("steps_per_contact", sc.run.steps_per_contact, 10.0, 1e5, "steps");
     if (sc.run.steps_per_contact < 10.0)
       fail(source, "run.steps_per_contact", sc.run.steps_per_contact,
            "expected at least 10 steps per contact");
-    sc.run.t_max = r.positive("t_max", "s", sc.run.t_max);
+    sc.run.t_max = r.bounded("t_max", sc.run.t_max, 1e-9, kLongestRun, "s");
     sc.run.stop_ratio = r.positive("stop_ratio", "of v0", sc.run.stop_ratio);
     if (sc.run.stop_ratio >= 1.0)
       fail(source, "run.stop_ratio", sc.run.stop_ratio, "expected a fraction of v0 in (0, 1)");
-    sc.run.hold = r.number("hold", sc.run.hold);
-    if (!(sc.run.hold >= 0.0)) fail(source, "run.hold", sc.run.hold, "expected a time >= 0 (s)");
-    sc.run.after_halt = r.number("after_halt", sc.run.after_halt);
+    sc.run.hold = r.bounded("hold", sc.run.hold, 0.0, kLongestRun, "s");
+    sc.run.after_halt = r.bounded("after_halt", sc.run.after_halt, 0.0, kLongestRun, "s");
     if (!(sc.run.after_halt == 0.0 || sc.run.after_halt >= sc.run.hold)) {
       std::ostringstream hold;
       hold << sc.run.hold;
@@ -305,9 +391,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
            "expected 0 (off) or a time of at least run.hold (" + hold.str() +
                " s), so that a halted ball can still come to rest");
     }
-    sc.run.threads = static_cast<int>(r.integer("threads", 0, 0));
+    sc.run.threads = static_cast<int>(r.integer("threads", 0, 0, 4096));
     sc.run.min_particles_per_thread =
-        static_cast<int>(r.integer("min_particles_per_thread", 2000, 1));
+        static_cast<int>(r.integer("min_particles_per_thread", 2000, 1, 1000000000));
     const std::string cap = r.string("coulomb_truncation", "spring");
     if (cap != "spring" && cap != "spring+damping")
       throw InputError(source, "run.coulomb_truncation", cap,
@@ -315,9 +401,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
                        "\"spring+damping\" (LAMMPS's rule, for comparisons)");
     sc.run.damping_in_spring = cap == "spring+damping";
     sc.run.max_overlap = r.number("max_overlap", sc.run.max_overlap);
-    if (!(sc.run.max_overlap > 0.0 && sc.run.max_overlap <= 0.5))
+    if (!(sc.run.max_overlap >= 1e-3 && sc.run.max_overlap <= 0.5))
       fail(source, "run.max_overlap", sc.run.max_overlap,
-           "expected a fraction of the smaller radius in (0, 0.5] (Hertz's law assumes small "
+           "expected a fraction of the smaller radius in [1e-3, 0.5] (Hertz's law assumes small "
            "overlaps)");
     sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
     r.finish(
@@ -334,7 +420,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
       sc.sleep.enabled = r.boolean("enabled", false);
       sc.sleep.speed = r.positive("speed", "m/s", sc.sleep.speed);
       sc.sleep.force_ratio = r.positive("force_ratio", "of the weight", sc.sleep.force_ratio);
-      sc.sleep.quiet_steps = static_cast<int>(r.integer("quiet_steps", sc.sleep.quiet_steps, 1));
+      sc.sleep.quiet_steps =
+          static_cast<int>(r.integer("quiet_steps", sc.sleep.quiet_steps, 1, 1000000000));
       sc.sleep.wake_on_force = r.boolean("wake_on_force", sc.sleep.wake_on_force);
       r.finish("enabled, speed, force_ratio, quiet_steps, wake_on_force");
     }
@@ -342,18 +429,25 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (const toml::table* t = top.subtable("output")) {
     Reader r(*t, "output", source);
     sc.output.directory = r.string("directory", sc.output.directory);
-    sc.output.trace_interval = r.positive("trace_interval", "s", sc.output.trace_interval);
-    sc.output.force_window = r.positive("force_window", "s", sc.output.force_window);
+    sc.output.trace_interval = r.bounded("trace_interval", sc.output.trace_interval, 1e-12,
+                                         kLongestRun, "s");
+    if (sc.output.trace_interval > sc.run.t_max)
+      fail(source, "output.trace_interval", sc.output.trace_interval,
+           "expected at most run.t_max = " + (std::ostringstream() << sc.run.t_max).str() +
+               " s (a trace needs samples)");
+    sc.output.force_window =
+        r.bounded("force_window", sc.output.force_window, 1e-12, kLongestRun, "s");
     if (r.has("snapshots")) {
       sc.output.snapshots = r.numbers("snapshots", 0);
+      if (sc.output.snapshots.size() > 10000)
+        fail(source, "output.snapshots", double(sc.output.snapshots.size()),
+             "expected at most 10000 snapshot times");
       for (double s : sc.output.snapshots)
         if (!(s >= 0.0))
           fail(source, "output.snapshots", s, "expected times >= 0 (s after first contact)");
       std::sort(sc.output.snapshots.begin(), sc.output.snapshots.end());
     }
-    sc.output.slab_width = r.number("slab_width", 0.0);
-    if (!(sc.output.slab_width >= 0.0))
-      fail(source, "output.slab_width", sc.output.slab_width, "expected a width >= 0 (m)");
+    sc.output.slab_width = r.bounded("slab_width", 0.0, 0.0, 1e3, "m");
     r.finish("directory, trace_interval, force_window, snapshots, slab_width");
   }
 
@@ -386,9 +480,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
     Reader r(*t, "container", source);
     const auto size = r.numbers("size", 2);
     sc.box_x = size[0], sc.box_y = size[1];
-    if (!(sc.box_x > 0.0 && sc.box_y > 0.0))
+    if (!(sc.box_x > 0.0 && sc.box_y > 0.0 && sc.box_x <= 1e3 && sc.box_y <= 1e3))
       throw InputError(source, "container.size", show(r.node("size")),
-                       "expected two positive lengths [x, y] (m)");
+                       "expected two lengths [x, y] in (0, 1e3] m");
     sc.container_material = material("container.material", r.string("material", names.front()));
     r.finish("size, material");
   } else if (!sc.explicit_particles()) {
@@ -404,8 +498,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
     b.material = r.string("material", names.front());
     sc.bed_material = material("bed.material", b.material);
     b.file = r.string("file", "");
-    b.diameter_min = r.has("diameter_min") ? r.positive("diameter_min", "m") : 0.0;
-    b.diameter_max = r.has("diameter_max") ? r.positive("diameter_max", "m") : 0.0;
+    b.diameter_min = r.bounded("diameter_min", 0.0, 1e-6, 1e3, "m");
+    b.diameter_max = r.bounded("diameter_max", 0.0, 1e-6, 1e3, "m");
     if (b.file.empty()) {
       if (!r.has("diameter_min"))
         throw InputError(source, "bed.diameter_min", "",
@@ -419,34 +513,34 @@ Scene parse_scene(const std::string& text, const std::string& source,
       if (has_grains == has_height)
         throw InputError(source, "bed", "",
                          "expected exactly one of grains (a count) or height (m)");
-      if (has_grains) b.grains = r.integer("grains", 0, 1);
-      if (has_height) b.height = r.positive("height", "m");
+      if (has_grains) b.grains = r.integer("grains", 0, 1, kMostGrains);
+      if (has_height) b.height = r.bounded("height", 0.0, 1e-6, 1e3, "m");
       if (b.diameter_max >= std::min(sc.box_x, sc.box_y))
         fail(source, "bed.diameter_max", b.diameter_max,
              "expected grains smaller than the container");
+      if (has_height) {  // the count a bed of that height holds, bounded like `grains`
+        const double d = 0.5 * (b.diameter_min + b.diameter_max);
+        const double count = 0.58 * sc.box_x * sc.box_y * b.height / (std::numbers::pi / 6 * d * d * d);
+        if (!(count <= double(kMostGrains)))
+          fail(source, "bed.height", b.height,
+               "expected a bed of at most 1e8 grains (this height holds about " +
+                   (std::ostringstream() << count).str() + ")");
+      }
     }
-    b.settle_time_max = r.positive("settle_time_max", "s", b.settle_time_max);
-    b.rest_energy = r.positive("rest_energy", "of m g d per grain", b.rest_energy);
-    b.softening = r.number("softening", b.softening);
-    if (!(b.softening >= 1.0))
-      fail(source, "bed.softening", b.softening,
-           "expected a factor >= 1 (E is divided by it during deposition)");
+    b.settle_time_max = r.bounded("settle_time_max", b.settle_time_max, 1e-9, kLongestRun, "s");
+    b.rest_energy = r.bounded("rest_energy", b.rest_energy, 1e-12, 1e3, "of m g d per grain");
+    b.softening = r.bounded("softening", b.softening, 1.0, 1e6,
+                            "(E is divided by it during deposition)");
     b.restitution = r.number("restitution", b.restitution);
     if (r.has("restitution") && !(b.restitution > 0.0 && b.restitution <= 1.0))
       fail(source, "bed.restitution", b.restitution,
            "expected a restitution coefficient in (0, 1] for the deposition");
-    b.steps_per_contact = r.number("steps_per_contact", b.steps_per_contact);
-    if (!(b.steps_per_contact >= 10.0))
-      fail(source, "bed.steps_per_contact", b.steps_per_contact,
-           "expected at least 10 time steps per contact (the stability limit)");
-    b.relax_damping = r.number("relax_damping", b.relax_damping);
-    if (!(b.relax_damping >= 0.0))
-      fail(source, "bed.relax_damping", b.relax_damping,
-           "expected a drag rate >= 0 (1/s) for the relaxation after the fall");
-    b.stiffening_damping = r.number("stiffening_damping", 10.0 * b.relax_damping);
-    if (!(b.stiffening_damping >= 0.0))
-      fail(source, "bed.stiffening_damping", b.stiffening_damping,
-           "expected a drag rate >= 0 (1/s) for the re-stiffening stages");
+    b.steps_per_contact = r.bounded("steps_per_contact", b.steps_per_contact, 10.0, 1e5,
+                                    "time steps per contact (at least 10: the stability limit)");
+    // Drag rates: above 1e4 1/s the drag would act faster than the grains' own collisions.
+    b.relax_damping = r.bounded("relax_damping", b.relax_damping, 0.0, 1e4, "1/s");
+    b.stiffening_damping =
+        r.bounded("stiffening_damping", 10.0 * b.relax_damping, 0.0, 1e5, "1/s");
     b.sleep = r.boolean("sleep", b.sleep);
     r.finish(
         "material, file, diameter_min, diameter_max, grains, height, settle_time_max, rest_energy, "
@@ -455,7 +549,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
     const toml::table* pt = top.subtable("projectile");
     if (!pt) throw InputError(source, "projectile", "", "missing; expected a [projectile] table");
     Reader p(*pt, "projectile", source);
-    sc.projectile.diameter = p.positive("diameter", "m");
+    if (!p.has("diameter"))
+      throw InputError(source, "projectile.diameter", "", "missing; expected a diameter (m)");
+    sc.projectile.diameter = p.bounded("diameter", 0.0, 1e-6, 1e3, "m");
     if (sc.projectile.diameter >= std::min(sc.box_x, sc.box_y))
       fail(source, "projectile.diameter", sc.projectile.diameter,
            "expected a projectile narrower than the container (" +
@@ -467,8 +563,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
       throw InputError(source, "projectile.speeds", "[]",
                        "expected one or more impact speeds (m/s)");
     for (double v : sc.projectile.speeds)
-      if (!(v > 0.0) || !std::isfinite(v))
-        fail(source, "projectile.speeds", v, "expected positive impact speeds (m/s)");
+      if (!(v > 0.0 && v <= kFastestImpact))
+        fail(source, "projectile.speeds", v, "expected impact speeds in (0, 1e3] m/s");
     p.finish("diameter, material, speeds");
   } else {
     if (root.contains("bed") || root.contains("projectile"))
@@ -477,6 +573,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
           "a scene lists explicit [[particles]] or a [bed] with a [projectile], not both");
   }
   top.finish(kTop);
+  if (sc.explicit_particles()) {
+    std::vector<dem::ParticleSpec> specs;
+    for (const auto& p : sc.particles) specs.push_back(p.spec);
+    check_particles(sc, specs, source, "particle");
+  }
 
   // The time step: "auto", or a value below the stability limit (10 steps per contact at the
   // fastest expected speed).

@@ -35,6 +35,12 @@ struct ProjectileSpec {
   std::vector<double> speeds;  // m/s, downward
 };
 
+// Bounds that keep a run finite (a run ends, its arrays fit in memory): the paper's bed has
+// 124 000 grains and its impacts last 0.1 s at 1-10 m/s.
+inline constexpr long kMostGrains = 100000000;
+inline constexpr double kFastestImpact = 1e3;  // m/s: beyond, no granular contact law holds
+inline constexpr double kLongestRun = 100.0;   // s of simulated time (t_max, settling)
+
 struct RunSpec {
   double dt = 0.0;           // s; 0 = automatic (the first step when adaptive)
   bool adaptive_dt = false;  // dt = "adaptive": every step from the state (dem/time_step.hpp)
@@ -96,6 +102,15 @@ struct Scene {
 
 // Parses and validates; `overrides` are `key.path=value` strings (value in TOML syntax, bare
 // words taken as strings) applied before validation.
+// Checks particles about to be simulated in this scene (an imported bed, explicit particles)
+// and throws io::InputError naming `source` and the first particle at fault: a finite position
+// and radius, a material of the scene, inside the container (within 1 % of the radius: a settled
+// bed from a soft-contact engine presses its outer grains into the walls), and no two
+// overlapping by more than run.max_overlap of the smaller radius (the engine's guard would stop
+// at the first step). `what` names one ("grain", "particle").
+void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& particles,
+                     const std::string& source, const std::string& what);
+
 Scene parse_scene(const std::string& text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
 // Reads a file, or a preset name from data/scenes/.

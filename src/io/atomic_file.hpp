@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <string>
 
 namespace gi::io {
@@ -27,11 +26,13 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-// Calls write(temporary) for a file that another library writes by name (HDF5), then renames the
-// temporary to `target`; on any exception the temporary is removed and an InputError naming
-// `target` is thrown.
-void write_by_rename(const std::filesystem::path& target,
-                     const std::function<void(const std::string&)>& write);
+// Creates `dir` (and its parents) when missing and checks that a file can be written in it; an
+// InputError naming `option` and the directory otherwise. Called before any work starts.
+void make_output_directory(const std::filesystem::path& dir, const std::string& option);
+
+// Checks, before any work starts, that `path` can be written: its directory exists and takes a
+// file, and it is not a directory or a device. An InputError naming `option` otherwise.
+void check_output_file(const std::filesystem::path& path, const std::string& option);
 
 // The temporary name used for `target` (same directory, hidden, with the process id).
 std::filesystem::path temporary_name_for(const std::filesystem::path& target);

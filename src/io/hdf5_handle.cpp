@@ -4,6 +4,9 @@
 
 #include <stdexcept>
 
+#include "src/io/atomic_file.hpp"
+#include "src/io/input_error.hpp"
+
 namespace gi::io::hdf5 {
 
 namespace {
@@ -61,10 +64,32 @@ Handle open_read(const std::string& path) {
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::Kind::file);
 }
 
-Handle create(const std::string& path) {
-  return Handle(
-      check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating " + path),
-      Handle::Kind::file);
+void write_file(const std::string& target, const std::function<void(const Handle& file)>& fill) {
+  std::vector<char> image;
+  try {
+    Handle access(check(H5Pcreate(H5P_FILE_ACCESS), "file access list"), Handle::Kind::plist);
+    check_status(H5Pset_fapl_core(access.get(), 1 << 20, 0), "the in-memory driver");
+    // The name only tells in-memory files apart; nothing is written under it.
+    static int serial = 0;
+    const std::string name = target + ".in-memory-" + std::to_string(++serial);
+    Handle file(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()),
+                      "creating " + target),
+                Handle::Kind::file);
+    fill(file);
+    check_status(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing " + target);
+    const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
+    if (size <= 0) throw std::runtime_error("HDF5: the image of " + target + " failed");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file.get(), image.data(), image.size()) != size)
+      throw std::runtime_error("HDF5: the image of " + target + " failed");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(target, "", "", std::string("cannot write: ") + e.what());
+  }
+  AtomicFile out(target);
+  out.stream().write(image.data(), static_cast<std::streamsize>(image.size()));
+  out.commit();
 }
 
 Handle create_group(const Handle& parent, const std::string& name) {
@@ -96,6 +121,11 @@ Handle open_dataset(const Handle& parent, const std::string& path, int rank, hsi
   if (H5Sget_simple_extent_ndims(space.get()) != rank)
     throw std::runtime_error("dataset " + path + " is not " + std::to_string(rank) + "-D");
   H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  const hid_t type = H5Dget_type(d.get());
+  const H5T_class_t kind = H5Tget_class(type);
+  H5Tclose(type);
+  if (kind != H5T_FLOAT && kind != H5T_INTEGER)
+    throw std::runtime_error("dataset " + path + " does not hold numbers");
   return d;
 }
 
@@ -179,6 +209,16 @@ bool has_attribute(const Handle& object, const std::string& name) {
 double read_double_attribute(const Handle& object, const std::string& name) {
   Handle a(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), Handle::Kind::attribute);
   if (!a) throw std::runtime_error("missing attribute " + name);
+  Handle space(H5Aget_space(a.get()), Handle::Kind::dataspace);
+  const hssize_t count = space ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  if (count != 1)
+    throw std::runtime_error("attribute " + name + " holds " + std::to_string(count) +
+                             " values; expected one number");
+  const hid_t type = H5Aget_type(a.get());
+  const H5T_class_t kind = H5Tget_class(type);
+  H5Tclose(type);
+  if (kind != H5T_FLOAT && kind != H5T_INTEGER)
+    throw std::runtime_error("attribute " + name + " is not a number");
   double value = 0.0;
   check_status(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &value), "reading attribute " + name);
   return value;

@@ -3,6 +3,7 @@
 // few typed reads and writes the toolkit needs. HDF5's headers stay in the .cpp files.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,14 @@ class Handle {
 };
 
 // Files. open_read returns an empty handle (no HDF5 error stack printed) when the file is
-// missing or not HDF5; create truncates.
+// missing or not HDF5.
 Handle open_read(const std::string& path);
-Handle create(const std::string& path);
+
+// Writes the file that `fill` builds. HDF5 builds it in memory (the core driver, no backing
+// store) and the finished image goes to `target` through AtomicFile: the file appears under
+// its name only when complete, and a failed write (a full disk) is an InputError naming it.
+// HDF5 itself never writes to the disk, so it has nothing left to flush at exit.
+void write_file(const std::string& target, const std::function<void(const Handle& file)>& fill);
 Handle create_group(const Handle& parent, const std::string& name);
 
 bool exists(const Handle& parent, const std::string& path);  // a link of that name exists

@@ -214,21 +214,36 @@ std::optional<ParameterCovariance> parse_covariance(const json& document,
 }
 
 namespace {
+// Deeper than any model file needs; a deeper document is rejected while it is parsed, before
+// it is built.
+constexpr int kMaxDepth = 16;
+
 json parse_file(const std::filesystem::path& path) {
   const std::string source = path.string();
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(source, "", "", "is a directory; expected a model file (JSON)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(source, "", "", "cannot open the file (does it exist?)");
-  json document;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw InputError(source, "", "", "cannot read the file");
+  const json::parser_callback_t limit_depth = [&](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth)
+      throw InputError(source, "", "",
+                       "nested more than " + std::to_string(kMaxDepth) +
+                           " levels deep; expected a model file (docs/model-file.md)");
+    return true;
+  };
   try {
-    document = json::parse(in);
-  } catch (const json::parse_error& e) {
+    return json::parse(text.str(), limit_depth);  // strict: nothing may follow the document
+  } catch (const json::exception& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     std::string what = e.what();
     const auto pos = what.find("] ");
     throw InputError(source, "", "",
                      "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
-  return document;
 }
 }  // namespace
 

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -12,21 +14,29 @@
 namespace gi::io {
 
 namespace {
-// Length of the valid UTF-8 sequence starting at s[i], or 0.
+// Length of the valid UTF-8 sequence starting at s[i] (no overlong forms, surrogates or C1
+// controls), or 0.
 std::size_t utf8_length(std::string_view s, std::size_t i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
   const unsigned char c = byte(i);
   std::size_t n = 0;
-  if (c >= 0xC2 && c <= 0xDF)
+  unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
     n = 2;
-  else if (c >= 0xE0 && c <= 0xEF)
+    if (c == 0xC2) low = 0xA0;  // U+0080-U+009F are control characters
+  } else if (c >= 0xE0 && c <= 0xEF) {
     n = 3;
-  else if (c >= 0xF0 && c <= 0xF4)
+    if (c == 0xE0) low = 0xA0;
+    if (c == 0xED) high = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
     n = 4;
-  else
+    if (c == 0xF0) low = 0x90;
+    if (c == 0xF4) high = 0x8F;
+  } else {
     return 0;
-  if (i + n > s.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k)
+  }
+  if (i + n > s.size() || byte(i + 1) < low || byte(i + 1) > high) return 0;
+  for (std::size_t k = 2; k < n; ++k)
     if ((byte(i + k) & 0xC0) != 0x80) return 0;
   return n;
 }
@@ -55,6 +65,15 @@ std::string printable(std::string_view text, std::size_t limit) {
     }
   }
   return out;
+}
+
+double parse_option_number(std::string_view option, std::string_view text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, value);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(value))
+    throw InputError(option, "", printable(text, 60), "expected a finite number");
+  return value;
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {

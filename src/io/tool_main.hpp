@@ -25,6 +25,10 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 // failure: ..."). Then flushes stdout: a failed write is exit 2.
 int run_tool(std::string_view tool, const std::function<int()>& body);
 
+// A number given on the command line: the whole text must be one finite number ("" or "1.5x"
+// or "nan" is an InputError naming the option).
+double parse_option_number(std::string_view option, std::string_view text);
+
 // The text made fit for one terminal line: control characters and bytes that are not UTF-8
 // shown as \xNN, newlines as spaces, and at most `limit` bytes (an ellipsis marks the cut).
 std::string printable(std::string_view text, std::size_t limit = 600);

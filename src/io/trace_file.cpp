@@ -63,7 +63,8 @@ void finish(fitting::Trace& trace, const std::string& path, const TraceReadOptio
                      std::isfinite(p.value) && p.value != 0 ? number_text(p.value) : "",
                      (p.value == 0 ? "missing or not positive; " : "") + p.expected +
                          " (give it in the file or with --mass)");
-  if (p.column == "v0") throw InputError(path, "v0", number_text(p.value), p.expected);
+  if (p.column == "v0" || p.column == "g")
+    throw InputError(path, p.column, number_text(p.value), p.expected);
   if (p.row == 0) throw InputError(path, "column " + p.column, number_text(p.value), p.expected);
   throw InputError(path, where(p.row) + " " + p.column, number_text(p.value), p.expected);
 }
@@ -184,8 +185,7 @@ fitting::Trace read_trace(const std::string& path, const TraceReadOptions& optio
 }
 
 void write_trace_hdf5(const std::string& path, const fitting::Trace& trace) {
-  write_by_rename(path, [&](const std::string& temporary) {
-    auto file = hdf5::create(temporary);
+  hdf5::write_file(path, [&](const hdf5::Handle& file) {
     hdf5::write_attribute(file, "mass", trace.mass);
     hdf5::write_attribute(file, "v0", trace.v0);
     hdf5::write_attribute(file, "g", trace.gravity);

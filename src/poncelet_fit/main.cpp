@@ -78,10 +78,12 @@ int run(const Arguments& a, const std::vector<std::string>& command) {
   const auto start = std::chrono::steady_clock::now();
   gi::fitting::FitOptions options = a.options;
   options.route = a.route == "force" ? gi::fitting::Route::force : gi::fitting::Route::trajectory;
-  for (const auto& e : options.validate()) throw InputError("option --" + e);
+  for (const auto& e : options.validate()) throw InputError("--" + e);
   const auto h_forms = checked_forms(a.h_forms, gi::models::velocity_drag_forms(), "--h");
   const auto f_forms = checked_forms(a.f_forms, gi::models::depth_resistance_forms(), "--f");
   if (a.traces.empty()) throw InputError("no trace given; pass one or more files (see --help)");
+  if (!a.output.empty()) gi::io::check_output_file(a.output, "-o");
+  if (!a.plot_dir.empty()) gi::io::make_output_directory(a.plot_dir, "--plot");
 
   // The most parameters any candidate has: a trace needs more rows than that.
   std::size_t most = 0;

@@ -7,6 +7,7 @@
 
 #include "generated/version.hpp"
 #include "models/cvode_integrator.hpp"
+#include "src/io/atomic_file.hpp"
 #include "src/io/model_file.hpp"
 #include "src/io/svg_plot.hpp"
 
@@ -20,12 +21,10 @@ std::string with_sigma(const fitting::ParameterEstimate& p) {
   return fmt::format("{}={:.4g}±{:.2g}", name, p.value, p.sigma);
 }
 
-double finite_or_nan(double x) {
-  return std::isfinite(x) ? x : std::nan("");
-}
-
-nlohmann::ordered_json number(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+// A value that is not known (a σ of a parameter the data cannot pin down, the speed misfit of
+// a trace without speeds) is left out of the file rather than written as null.
+void put_finite(nlohmann::ordered_json& object, const char* key, double x) {
+  if (std::isfinite(x)) object[key] = x;
 }
 }  // namespace
 
@@ -54,10 +53,15 @@ void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fi
         first.model_stopped
             ? fmt::format("{:.2f}/{:.2f}", first.model_depth * 1e3, first.trace_depth * 1e3)
             : fmt::format("no stop/{:.2f}", first.trace_depth * 1e3);
-    out << fmt::format(
-        "{:>2} {:<24} {:<60} {:>9.4f} {:>9.5f} {:>8.4f} {:>11.1f} {:>11.1f} {:>15}\n", ++rank,
-        f.family.label(), params, std::sqrt(rz / k) * 1e3, finite_or_nan(std::sqrt(rv / k)),
-        finite_or_nan(std::sqrt(rF / k)), f.aic, f.bic, depth);
+    // A column the traces lack (no v, no F) or a misfit that is not a number shows "-".
+    auto cell = [](double x, int width, int digits) {
+      return std::isfinite(x) ? fmt::format("{:>{}.{}f}", x, width, digits)
+                              : fmt::format("{:>{}}", "-", width);
+    };
+    out << fmt::format("{:>2} {:<24} {:<60} {} {} {} {} {} {:>15}\n", ++rank, f.family.label(),
+                       params, cell(std::sqrt(rz / k) * 1e3, 9, 4), cell(std::sqrt(rv / k), 9, 5),
+                       cell(std::sqrt(rF / k), 8, 4), cell(f.aic, 11, 1), cell(f.bic, 11, 1),
+                       depth);
     const double z_s = f.value("h.z_s");
     if (std::isfinite(z_s)) {
       out << fmt::format("   {:<24} switch at z_s = {:.2f} mm", "", z_s * 1e3);
@@ -120,16 +124,21 @@ nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
   c["f"] = fit.family.f_form();
   c["model"] = io::model_to_json(fit.model(traces.front()));
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
-  for (const auto& p : fit.parameters)
-    params[p.spec.name] = {{"value", p.value},       {"sigma", number(p.sigma)},
-                           {"unit", p.spec.unit},    {"identifiable", p.identifiable},
-                           {"at_bound", p.at_bound}, {"bounds", {p.spec.lower, p.spec.upper}}};
+  for (const auto& p : fit.parameters) {
+    nlohmann::ordered_json entry = {{"value", p.value}};
+    put_finite(entry, "sigma", p.sigma);
+    entry["unit"] = p.spec.unit;
+    entry["identifiable"] = p.identifiable;
+    entry["at_bound"] = p.at_bound;
+    entry["bounds"] = {p.spec.lower, p.spec.upper};
+    params[p.spec.name] = std::move(entry);
+  }
   c["parameters"] = params;
   if (auto cov = covariance_json(fit); !cov.is_null()) c["covariance"] = std::move(cov);
-  c["rss"] = fit.rss;
+  put_finite(c, "rss", fit.rss);
   c["residuals"] = fit.residuals;
-  c["aic"] = fit.aic;
-  c["bic"] = fit.bic;
+  put_finite(c, "aic", fit.aic);
+  put_finite(c, "bic", fit.bic);
   c["evaluations"] = fit.evaluations;
   c["seconds"] = fit.seconds;
   c["global_status"] = fit.global_status;
@@ -137,17 +146,17 @@ nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
   nlohmann::ordered_json per = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < fit.per_trace.size(); ++i) {
     const auto& m = fit.per_trace[i];
-    per.push_back({{"file", traces[i].source},
-                   {"v0", traces[i].v0},
-                   {"rms_z", number(m.rms_z)},
-                   {"rms_v", number(m.rms_v)},
-                   {"rms_F", number(m.rms_F)},
-                   {"trace_depth", m.trace_depth},
-                   {"model_depth", m.model_depth},
-                   {"model_time", m.model_time},
-                   {"model_stopped", m.model_stopped},
-                   {"switch_time", m.switch_time ? number(*m.switch_time) : nullptr},
-                   {"switch_speed", m.switch_speed ? number(*m.switch_speed) : nullptr}});
+    nlohmann::ordered_json entry = {{"file", traces[i].source}, {"v0", traces[i].v0}};
+    put_finite(entry, "rms_z", m.rms_z);
+    put_finite(entry, "rms_v", m.rms_v);
+    put_finite(entry, "rms_F", m.rms_F);
+    entry["trace_depth"] = m.trace_depth;
+    put_finite(entry, "model_depth", m.model_depth);
+    put_finite(entry, "model_time", m.model_time);
+    entry["model_stopped"] = m.model_stopped;
+    if (m.switch_time) put_finite(entry, "switch_time", *m.switch_time);
+    if (m.switch_speed) put_finite(entry, "switch_speed", *m.switch_speed);
+    per.push_back(std::move(entry));
   }
   c["per_trace"] = per;
   c["warnings"] = fit.warnings;
@@ -200,7 +209,7 @@ std::vector<std::string> write_plots(const std::string& directory,
                                      const std::vector<fitting::CandidateFit>& fits,
                                      const std::vector<fitting::Trace>& traces,
                                      std::size_t max_candidates) {
-  std::filesystem::create_directories(directory);
+  io::make_output_directory(directory, "--plot");
   std::vector<std::string> written;
   for (std::size_t k = 0; k < traces.size(); ++k) {
     const auto& t = traces[k];

@@ -22,28 +22,47 @@ namespace {
 
 using gi::io::InputError;
 
+// Speeds and heights as typed: every item one finite number in its range.
+std::vector<double> parse_list(const std::string& option, const std::vector<std::string>& items) {
+  std::vector<double> out;
+  for (const auto& item : items) out.push_back(gi::io::parse_option_number(option, item));
+  return out;
+}
+
 std::vector<double> parse_range(const std::string& text) {
   // start:stop:count, count >= 1 evenly spaced values including both ends.
-  double start = 0, stop = 0;
-  long count = 0;
-  char c1 = 0, c2 = 0;
-  std::string rest;
-  if (std::sscanf(text.c_str(), "%lf%c%lf%c%ld", &start, &c1, &stop, &c2, &count) != 5 ||
-      c1 != ':' || c2 != ':')
+  const auto first = text.find(':'), second = text.find(':', first + 1);
+  if (first == std::string::npos || second == std::string::npos ||
+      text.find(':', second + 1) != std::string::npos)
     throw InputError("--v0-range", "", text, "expected START:STOP:COUNT, e.g. 1:10:10");
-  if (count < 1 || count > 100000000)
-    throw InputError("--v0-range", "COUNT", std::to_string(count), "must be in [1, 1e8]");
+  const double start = gi::io::parse_option_number("--v0-range START", text.substr(0, first));
+  const double stop =
+      gi::io::parse_option_number("--v0-range STOP", text.substr(first + 1, second - first - 1));
+  const double count_value =
+      gi::io::parse_option_number("--v0-range COUNT", text.substr(second + 1));
+  if (!(count_value >= 1 && count_value <= 1e8 && std::floor(count_value) == count_value))
+    throw InputError("--v0-range", "COUNT", text.substr(second + 1),
+                     "expected a whole number in [1, 1e8]");
+  const long count = static_cast<long>(count_value);
   std::vector<double> out(static_cast<std::size_t>(count));
   for (long i = 0; i < count; ++i)
     out[i] = count == 1 ? start : start + (stop - start) * static_cast<double>(i) / (count - 1);
   return out;
 }
 
+// "z_max = inf: must be ..." from a validate() as the option that set it: "--z-max = inf: ...".
+std::string option_message(std::string message) {
+  const auto end = message.find(' ');
+  for (std::size_t i = 0; i < end && i < message.size(); ++i)
+    if (message[i] == '_') message[i] = '-';
+  return "--" + message;
+}
+
 struct Arguments {
   std::string model_path;
-  std::vector<double> speeds;
+  std::vector<std::string> speeds;
   std::vector<std::string> ranges;
-  std::vector<double> heights;
+  std::vector<std::string> heights;
   std::string method = "exact";
   std::string cvode_method = "adams";
   double rtol = 1e-10;
@@ -58,6 +77,8 @@ struct Arguments {
 };
 
 int run(const Arguments& a) {
+  if (!a.output.empty() && a.output != "-") gi::io::check_output_file(a.output, "-o");
+  if (!a.trajectory.empty()) gi::io::check_output_file(a.trajectory, "--trajectory");
   auto document = gi::io::read_model_document(a.model_path);
   const auto& model = document.model;
   if (a.uncertainty && !document.covariance)
@@ -65,21 +86,31 @@ int run(const Arguments& a) {
                      "missing; --uncertainty needs the fit's parameter covariance, which "
                      "poncelet_fit writes beside \"model\" when every parameter is identifiable");
 
-  std::vector<double> speeds = a.speeds;
+  std::vector<double> speeds = parse_list("--v0", a.speeds);
+  for (double v : speeds)
+    if (!gi::models::kSpeedRange.contains(v))
+      throw InputError("--v0", "", fmt::format("{}", v),
+                       "expected speeds " + gi::models::describe(gi::models::kSpeedRange, "m/s"));
   for (const auto& r : a.ranges)
-    for (double v : parse_range(r)) speeds.push_back(v);
-  for (double h : a.heights) {
-    if (!(std::isfinite(h) && h >= 0.0))
-      throw InputError("--drop-height", "", fmt::format("{}", h), "must be a height >= 0 (m)");
-    speeds.push_back(std::sqrt(2.0 * model.gravity * h));
+    for (double v : parse_range(r)) {
+      if (!gi::models::kSpeedRange.contains(v))
+        throw InputError("--v0-range", "", r,
+                         "expected speeds " +
+                             gi::models::describe(gi::models::kSpeedRange, "m/s"));
+      speeds.push_back(v);
+    }
+  for (double h : parse_list("--drop-height", a.heights)) {
+    const double v = std::sqrt(2.0 * model.gravity * h);
+    if (!(h >= 0.0) || !gi::models::kSpeedRange.contains(v))
+      throw InputError("--drop-height", "", fmt::format("{}", h),
+                       "expected a height >= 0 (m) that gives a speed " +
+                           gi::models::describe(gi::models::kSpeedRange, "m/s"));
+    speeds.push_back(v);
   }
   if (speeds.empty())
     throw InputError(
         "no impact speed given; use --v0 LIST, --v0-range "
         "START:STOP:COUNT or --drop-height LIST (see --help)");
-  for (double v : speeds)
-    if (!(std::isfinite(v) && v >= 0.0))
-      throw InputError("--v0", "", fmt::format("{}", v), "speeds must be finite and >= 0 (m/s)");
 
   gi::predict::PredictOptions options;
   options.method = a.method == "cvode" ? gi::predict::Method::cvode : gi::predict::Method::exact;
@@ -87,8 +118,8 @@ int run(const Arguments& a) {
       a.cvode_method == "bdf" ? gi::models::CvodeMethod::bdf : gi::models::CvodeMethod::adams;
   options.cvode.rel_tol = a.rtol;
   options.limits = {a.z_max, a.t_max};
-  for (const auto& e : options.limits.validate()) throw InputError("option --" + e);
-  for (const auto& e : options.cvode.validate()) throw InputError("option --" + e);
+  for (const auto& e : options.limits.validate()) throw InputError(option_message(e));
+  for (const auto& e : options.cvode.validate()) throw InputError(option_message(e));
 
   const int given =
       a.mu.has_value() + a.rho_p.has_value() + a.rho_g.has_value() + a.diameter.has_value();
@@ -96,7 +127,7 @@ int run(const Arguments& a) {
     throw InputError("Uehara's law needs all of --mu, --rho-p, --rho-g and --diameter");
   if (given == 4) {
     options.uehara = gi::models::UeharaMaterial{*a.mu, *a.rho_p, *a.rho_g, *a.diameter};
-    for (const auto& e : options.uehara->validate()) throw InputError("option --" + e);
+    for (const auto& e : options.uehara->validate()) throw InputError(option_message(e));
   }
 
   if (a.uncertainty) options.covariance = std::move(document.covariance);

@@ -38,7 +38,7 @@ TEST(ModelFile, ErrorsNameSourceKeyAndValue) {
                 "m.json");
     FAIL() << "accepted k < 0";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "m.json: model.f.k = -3: must be >= 0 (N/m)");
+    EXPECT_STREQ(e.what(), "m.json: model.f.k = -3: must be in [0, 1e+12] (N/m)");
   }
   EXPECT_THROW(parse_model(json::parse(R"({"model": {"mass": 0.05, "g": -1,
       "h": {"form": "constant", "h": 1}, "f": {"form": "none"}}})"),

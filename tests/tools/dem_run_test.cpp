@@ -198,7 +198,7 @@ TEST_F(DemRun, PlanGivesTheHertzStepAndTheMeasuredCostWithoutWritingAnything) {
   // Bad input is refused before any plan: one line, exit 2.
   const auto bad = run_tool(quoted(tool) + " small --plan --speeds 0");
   EXPECT_EQ(bad.status, 2) << bad.err;
-  EXPECT_NE(bad.err.find("expected positive impact speeds"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("expected impact speeds in (0, 1e3] m/s"), std::string::npos) << bad.err;
 }
 
 TEST_F(DemRun, ABedWhoseSpringsDoNotBelongToItsGrainsIsRejectedWithTheFileAndKey) {
@@ -258,7 +258,7 @@ TEST_F(DemRun, ATextBedImportsWithGrainsPressedIntoTheWallsButNotWithGrainsOutsi
   r = run_tool(quoted(tool) + " small -q --prepare-only --bed " + quoted(outside) + " -o " +
                quoted(dir_ / "bad"));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("outside.txt: grain = (0.001, 0.02, 0.002) radius 0.002"), std::string::npos)
+  EXPECT_NE(r.err.find("outside.txt: grain 0 = (0.001, 0.02, 0.002) radius 0.002"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("inside the scene's container"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("bed: 3 grains"), std::string::npos) << r.out;
