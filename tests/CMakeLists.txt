@@ -25,8 +25,8 @@ add_executable(models_test
 target_link_libraries(models_test PRIVATE gi::models gi_warnings GTest::gtest_main)
 gtest_discover_tests(models_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
-add_executable(io_test io/model_file_test.cpp)
-target_link_libraries(io_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+add_executable(io_test io/model_file_test.cpp io/file_integrity_test.cpp)
+target_link_libraries(io_test PRIVATE gi::io gi_tool_main gi_warnings GTest::gtest_main)
 gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 add_executable(tools_test tools/predict_depth_test.cpp)
@@ -123,3 +123,21 @@ set_tests_properties(BenchHelp.dem_bench_rejects_missing_bed PROPERTIES LABELS u
 # scripts/bed_motion.py (could the bed sleep?) on a synthetic snapshot of known motion (under a second).
 add_test(NAME BedMotion COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bed_motion_test.py)
 set_tests_properties(BedMotion PROPERTIES LABELS tools TIMEOUT 60)
+
+# Malformed inputs for every reader and option of the three tools, from a seed
+# (tests/tools/fuzz_inputs.py; docs/stress-tests.md, "Bad input"): 200 cases here, 1000 under slow.
+add_test(NAME FuzzInputs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/fuzz_inputs.py
+         --bin ${PROJECT_BINARY_DIR}/bin --cases 200 --seed 1 --jobs 2)
+set_tests_properties(FuzzInputs PROPERTIES LABELS tools TIMEOUT 900)
+add_test(NAME FuzzInputsSlow COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/fuzz_inputs.py
+         --bin ${PROJECT_BINARY_DIR}/bin --cases 1000 --seed 2 --jobs 2)
+set_tests_properties(FuzzInputsSlow PROPERTIES LABELS slow TIMEOUT 1800)
+# Each tool against a read-only folder and a full filesystem (tmpfs mounts: root only; skipped,
+# and reported as skipped, otherwise).
+foreach(fault unwritable full)
+  add_test(NAME OutputFaults.${fault}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/output_faults_test.py
+           --bin ${PROJECT_BINARY_DIR}/bin ${fault})
+  set_tests_properties(OutputFaults.${fault} PROPERTIES LABELS tools TIMEOUT 600
+                       SKIP_RETURN_CODE 77)
+endforeach()

@@ -51,7 +51,8 @@ class Reader {
   double number(const std::string& k) {
     const toml::node& n = node(k);
     if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) {
-      if (!std::isfinite(*v)) throw InputError(source_, key(k), show(n), "expected a finite number");
+      if (!std::isfinite(*v))
+        throw InputError(source_, key(k), show(n), "expected a finite number");
       return *v;
     }
     throw InputError(source_, key(k), show(n), "expected a number");
@@ -86,9 +87,9 @@ class Reader {
     if (!n.is_integer()) throw InputError(source_, key(k), show(n), "expected an integer");
     const std::int64_t v = *n.value<std::int64_t>();
     if (v < min || v > max)
-      throw InputError(source_, key(k), show(n),
-                       "expected an integer in [" + std::to_string(min) + ", " +
-                           std::to_string(max) + "]");
+      throw InputError(
+          source_, key(k), show(n),
+          "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     return static_cast<long>(v);
   }
   bool boolean(const std::string& k, bool fallback) {
@@ -226,7 +227,8 @@ double Scene::particles_expected_speed() const {
 
 void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& particles,
                      const std::string& source, const std::string& what) {
-  if (particles.empty()) throw InputError(source, "", "", "no " + what + "s; expected at least one");
+  if (particles.empty())
+    throw InputError(source, "", "", "no " + what + "s; expected at least one");
   const bool boxed = scene.box_x > 0.0;
   auto where = [&](std::size_t k) { return what + " " + std::to_string(k); };
   auto place = [](const dem::ParticleSpec& p) {
@@ -240,19 +242,19 @@ void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& p
     const auto& p = particles[k];
     const double r = p.radius;
     if (!(std::abs(p.position.x) <= 1e3 && std::abs(p.position.y) <= 1e3 &&
-          std::abs(p.position.z) <= 1e3 && r > 0.0 && r < 1e3 && std::isfinite(norm(p.velocity)) &&
-          std::isfinite(norm(p.spin))))
+          std::abs(p.position.z) <= 1e3 && r >= 5e-7 && r <= 500.0 &&
+          std::isfinite(norm(p.velocity)) && std::isfinite(norm(p.spin))))
       throw InputError(source, where(k), place(p),
-                       "expected a position within 1e3 m of the origin, a radius in (0, 1e3) m "
-                       "and a finite velocity and spin");
+                       "expected a position within 1e3 m of the origin, a radius in [5e-7, 500] m "
+                       "(diameters as the scene's) and a finite velocity and spin");
     if (p.material < 0 || p.material >= static_cast<int>(scene.materials.size()))
       throw InputError(source, where(k) + " material", std::to_string(p.material),
                        "expected a material index in [0, " +
                            std::to_string(scene.materials.size()) + ") of the scene's materials");
     const double slack = 0.01 * r;
-    if (boxed && (p.position.x - r < -slack || p.position.y - r < -slack ||
-                  p.position.z - r < -slack || p.position.x + r > scene.box_x + slack ||
-                  p.position.y + r > scene.box_y + slack))
+    if (boxed &&
+        (p.position.x - r < -slack || p.position.y - r < -slack || p.position.z - r < -slack ||
+         p.position.x + r > scene.box_x + slack || p.position.y + r > scene.box_y + slack))
       throw InputError(source, where(k), place(p),
                        "expected it inside the scene's container [0, " +
                            (std::ostringstream() << scene.box_x).str() + "] x [0, " +
@@ -429,8 +431,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (const toml::table* t = top.subtable("output")) {
     Reader r(*t, "output", source);
     sc.output.directory = r.string("directory", sc.output.directory);
-    sc.output.trace_interval = r.bounded("trace_interval", sc.output.trace_interval, 1e-12,
-                                         kLongestRun, "s");
+    sc.output.trace_interval =
+        r.bounded("trace_interval", sc.output.trace_interval, 1e-12, kLongestRun, "s");
     if (sc.output.trace_interval > sc.run.t_max)
       fail(source, "output.trace_interval", sc.output.trace_interval,
            "expected at most run.t_max = " + (std::ostringstream() << sc.run.t_max).str() +
@@ -520,7 +522,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
              "expected grains smaller than the container");
       if (has_height) {  // the count a bed of that height holds, bounded like `grains`
         const double d = 0.5 * (b.diameter_min + b.diameter_max);
-        const double count = 0.58 * sc.box_x * sc.box_y * b.height / (std::numbers::pi / 6 * d * d * d);
+        const double count =
+            0.58 * sc.box_x * sc.box_y * b.height / (std::numbers::pi / 6 * d * d * d);
         if (!(count <= double(kMostGrains)))
           fail(source, "bed.height", b.height,
                "expected a bed of at most 1e8 grains (this height holds about " +
@@ -529,8 +532,8 @@ Scene parse_scene(const std::string& text, const std::string& source,
     }
     b.settle_time_max = r.bounded("settle_time_max", b.settle_time_max, 1e-9, kLongestRun, "s");
     b.rest_energy = r.bounded("rest_energy", b.rest_energy, 1e-12, 1e3, "of m g d per grain");
-    b.softening = r.bounded("softening", b.softening, 1.0, 1e6,
-                            "(E is divided by it during deposition)");
+    b.softening =
+        r.bounded("softening", b.softening, 1.0, 1e6, "(E is divided by it during deposition)");
     b.restitution = r.number("restitution", b.restitution);
     if (r.has("restitution") && !(b.restitution > 0.0 && b.restitution <= 1.0))
       fail(source, "bed.restitution", b.restitution,
@@ -539,8 +542,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
                                     "time steps per contact (at least 10: the stability limit)");
     // Drag rates: above 1e4 1/s the drag would act faster than the grains' own collisions.
     b.relax_damping = r.bounded("relax_damping", b.relax_damping, 0.0, 1e4, "1/s");
-    b.stiffening_damping =
-        r.bounded("stiffening_damping", 10.0 * b.relax_damping, 0.0, 1e5, "1/s");
+    b.stiffening_damping = r.bounded("stiffening_damping", 10.0 * b.relax_damping, 0.0, 1e5, "1/s");
     b.sleep = r.boolean("sleep", b.sleep);
     r.finish(
         "material, file, diameter_min, diameter_max, grains, height, settle_time_max, rest_energy, "

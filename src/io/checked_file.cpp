@@ -36,8 +36,7 @@ void write_checked_file(const std::string& path, std::uint64_t magic, std::uint3
   file.commit();
 }
 
-std::string read_checked_file(const std::string& path, std::uint64_t magic,
-                              std::uint32_t version) {
+std::string read_checked_file(const std::string& path, std::uint64_t magic, std::uint32_t version) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "", "cannot open the file");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -45,7 +44,8 @@ std::string read_checked_file(const std::string& path, std::uint64_t magic,
   if (bytes.size() < sizeof h)
     throw InputError(path, "", "", "not a checkpoint of this tool (too short for its header)");
   std::memcpy(&h, bytes.data(), sizeof h);
-  if (h.magic != magic) throw InputError(path, "", "", "not a checkpoint of this kind");
+  if (h.magic != magic || h.reserved != 0)
+    throw InputError(path, "", "", "not a checkpoint of this kind");
   if (h.version != version)
     throw InputError(path, "format version", std::to_string(h.version),
                      "expected version " + std::to_string(version) +
@@ -58,7 +58,8 @@ std::string read_checked_file(const std::string& path, std::uint64_t magic,
                          "); run again without --resume");
   std::string payload = bytes.substr(sizeof h);
   if (fnv1a64(payload) != h.checksum)
-    throw InputError(path, "", "", "checksum mismatch: the file is corrupt; run again without --resume");
+    throw InputError(path, "", "",
+                     "checksum mismatch: the file is corrupt; run again without --resume");
   return payload;
 }
 

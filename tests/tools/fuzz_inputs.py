@@ -102,6 +102,7 @@ class Case:
     def __init__(self, name, tool, args, names, cwd, outputs=()):
         self.name, self.tool, self.args, self.names, self.cwd = name, tool, args, names, cwd
         self.outputs = list(outputs)  # directories or files whose contents are checked
+        self.status = None
 
 
 class Fixture:
@@ -665,6 +666,7 @@ def run_case(case):
     except subprocess.TimeoutExpired:
         return [f"timed out after {TIMEOUT:.0f} s"]
     problems = []
+    case.status = p.returncode
     err = p.stderr.decode("utf-8", errors="replace")
     outtext = p.stdout.decode("utf-8", errors="replace")
     if p.returncode < 0:
@@ -726,17 +728,20 @@ def main():
         g = generators[k % len(generators)]
         cases.append(g(random.Random(rng.getrandbits(64)), fx, d))
     failed, counts = 0, {}
+    kinds = [generators[k % len(generators)].__name__ for k in range(len(cases))]
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         for k, (case, problems) in enumerate(zip(cases, pool.map(run_case, cases))):
-            counts.setdefault(case.tool, [0, 0])[0] += 1
+            key = f"{case.tool} {kinds[k].replace('_case', '')}"
+            counts.setdefault(key, [0, 0, 0])[0] += 1
+            counts[key][2] += case.status == 0
             if problems:
                 failed += 1
-                counts[case.tool][1] += 1
+                counts[key][1] += 1
                 print(f"FAIL case {k} ({case.name}): " + "; ".join(problems))
                 print("  repeat: cd " + case.cwd + " && " +
                       " ".join(repr(a) if (" " in a or not a) else a for a in case.args))
-    for tool, (n, f) in sorted(counts.items()):
-        print(f"fuzz_inputs: {tool}: {n} cases, {f} failed")
+    for key, (n, f, ok) in sorted(counts.items()):
+        print(f"fuzz_inputs: {key}: {n} cases ({ok} ran, {n - ok} rejected), {f} failed")
     if not args.keep:
         shutil.rmtree(work, ignore_errors=True)
     print(f"{len(cases) - failed} passed, {failed} failed")
