@@ -16,8 +16,7 @@ std::vector<MaterialProblem> material_problems(const Material& m) {
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
     out.push_back({"poisson_ratio", m.poisson_ratio, "expected a Poisson ratio in (-1, 0.5)"});
   in("friction", m.friction, 0.0, 10.0, "expected a friction coefficient in [0, 10]");
-  in("restitution", m.restitution, 0.01, 1.0,
-     "expected a restitution coefficient in [0.01, 1]");
+  in("restitution", m.restitution, 0.01, 1.0, "expected a restitution coefficient in [0.01, 1]");
   return out;
 }
 

@@ -76,8 +76,8 @@ std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows) 
     return out;
   }
   if (!(trace.t.back() - trace.t.front() >= 1e-9)) {
-    out.push_back({0, "t", trace.t.back() - trace.t.front(),
-                   "a trace that lasts at least 1e-9 s (t in s)"});
+    out.push_back(
+        {0, "t", trace.t.back() - trace.t.front(), "a trace that lasts at least 1e-9 s (t in s)"});
     return out;
   }
   // v0 is the speed at first contact (t = 0): a trace that starts there says what it is.

@@ -49,7 +49,8 @@ std::vector<std::string> PonceletModel::validate() const {
   if (!kMassRange.contains(mass))
     errors.push_back("mass = " + number(mass) + ": must be " + models::describe(kMassRange, "kg"));
   if (!kGravityRange.contains(gravity))
-    errors.push_back("g = " + number(gravity) + ": must be " + models::describe(kGravityRange, "m/s^2"));
+    errors.push_back("g = " + number(gravity) + ": must be " +
+                     models::describe(kGravityRange, "m/s^2"));
   if (!h) errors.push_back("h: missing");
   if (!f) errors.push_back("f: missing");
   if (h)

@@ -12,8 +12,7 @@ std::vector<std::string> UeharaMaterial::validate() const {
   auto in = [&](double x, const char* name, double lower, double upper, const char* unit) {
     if (!(x >= lower && x <= upper)) {
       std::ostringstream o;
-      o << name << " = " << x << ": must be in [" << lower << ", " << upper << "] (" << unit
-        << ")";
+      o << name << " = " << x << ": must be in [" << lower << ", " << upper << "] (" << unit << ")";
       errors.push_back(o.str());
     }
   };

@@ -7,8 +7,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"h", "kg/m", 0.0, 1e6, false,
-                  "inertial drag coefficient", true}};
+    ParameterSpec{"h", "kg/m", 0.0, 1e6, false, "inertial drag coefficient", true}};
 }
 
 std::span<const ParameterSpec> ConstantDrag::parameter_specs() const {

@@ -13,10 +13,8 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 2> specs = {
-    ParameterSpec{"f_inf", "N", 0.0, 1e12, false,
-                  "deep (saturated) resistance", true},
-    ParameterSpec{"lambda", "m", 0.0, 1e3, true,
-                  "depth over which the resistance saturates"}};
+    ParameterSpec{"f_inf", "N", 0.0, 1e12, false, "deep (saturated) resistance", true},
+    ParameterSpec{"lambda", "m", 0.0, 1e3, true, "depth over which the resistance saturates"}};
 
 // erfcx(x) = exp(x^2) erfc(x) for x >= 0, to a few ulps: exp(x^2) is evaluated with x^2 split
 // exactly into hi + lo (fma), and above x = 26, where erfc underflows, the asymptotic series

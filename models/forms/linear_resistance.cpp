@@ -9,8 +9,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"k", "N/m", 0.0, 1e12, false,
-                  "depth stiffness of the resistance", true}};
+    ParameterSpec{"k", "N/m", 0.0, 1e12, false, "depth stiffness of the resistance", true}};
 }
 
 std::span<const ParameterSpec> LinearResistance::parameter_specs() const {

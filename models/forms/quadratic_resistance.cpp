@@ -9,8 +9,7 @@ namespace gi::models {
 
 namespace {
 constexpr std::array<ParameterSpec, 1> specs = {
-    ParameterSpec{"k", "N/m^2", 0.0, 1e15, false,
-                  "curvature of the resistance", true}};
+    ParameterSpec{"k", "N/m^2", 0.0, 1e15, false, "curvature of the resistance", true}};
 }
 
 std::span<const ParameterSpec> QuadraticResistance::parameter_specs() const {

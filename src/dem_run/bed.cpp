@@ -481,9 +481,9 @@ Bed read_bed(const std::string& path) {
                                      "; the springs do not belong to these positions");
         }
         // A tangential spring is stretched by a fraction of the grain's size, never more.
-        const double stretch = std::sqrt(shear[3 * k] * shear[3 * k] +
-                                         shear[3 * k + 1] * shear[3 * k + 1] +
-                                         shear[3 * k + 2] * shear[3 * k + 2]);
+        const double stretch =
+            std::sqrt(shear[3 * k] * shear[3 * k] + shear[3 * k + 1] * shear[3 * k + 1] +
+                      shear[3 * k + 2] * shear[3 * k + 2]);
         if (!(stretch <= r[static_cast<std::size_t>(a[k])]))
           throw io::InputError(path, "springs/shear", (std::ostringstream() << stretch).str(),
                                "expected (record " + std::to_string(k) +

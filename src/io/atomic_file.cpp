@@ -50,8 +50,7 @@ void make_output_directory(const std::filesystem::path& dir, const std::string& 
   const std::string where = option.empty() ? dir.string() : option + " " + dir.string();
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw InputError(where, "", "", "cannot create the output directory: " + ec.message());
+  if (ec) throw InputError(where, "", "", "cannot create the output directory: " + ec.message());
   if (!std::filesystem::is_directory(dir))
     throw InputError(where, "", "", "exists and is not a directory");
   // Permission bits do not bind root, and a read-only mount is not in them: try a file.

@@ -81,8 +81,8 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << fmt::format("{}: error: {} (see {} --help)\n", app.get_name(),
-                             printable(e.what()), app.get_name());
+    std::cerr << fmt::format("{}: error: {} (see {} --help)\n", app.get_name(), printable(e.what()),
+                             app.get_name());
     return 2;
   }
   return std::nullopt;

@@ -95,8 +95,7 @@ int run(const Arguments& a) {
     for (double v : parse_range(r)) {
       if (!gi::models::kSpeedRange.contains(v))
         throw InputError("--v0-range", "", r,
-                         "expected speeds " +
-                             gi::models::describe(gi::models::kSpeedRange, "m/s"));
+                         "expected speeds " + gi::models::describe(gi::models::kSpeedRange, "m/s"));
       speeds.push_back(v);
     }
   for (double h : parse_list("--drop-height", a.heights)) {

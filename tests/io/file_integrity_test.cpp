@@ -45,7 +45,8 @@ TEST_F(FileIntegrity, ACheckedFileRoundTripsAndRejectsEveryFlippedBit) {
       std::string bad = good;
       bad[i] = static_cast<char>(bad[i] ^ (1 << bit));
       put(path, bad);
-      EXPECT_THROW(read_checked_file(path, kMagic, 3), InputError) << "byte " << i << " bit " << bit;
+      EXPECT_THROW(read_checked_file(path, kMagic, 3), InputError)
+          << "byte " << i << " bit " << bit;
     }
   put(path, good.substr(0, good.size() - 1));
   EXPECT_THROW(read_checked_file(path, kMagic, 3), InputError);
@@ -85,19 +86,21 @@ TEST_F(FileIntegrity, AnHdf5FileThatCannotBeWrittenLeavesNothingUnderItsName) {
                                 }),
                InputError);
   EXPECT_TRUE(std::filesystem::is_empty(dir_));
-  EXPECT_THROW(hdf5::write_file((dir_ / "no" / "such" / "t.h5").string(),
-                                [](const hdf5::Handle&) {}),
-               InputError);
+  EXPECT_THROW(
+      hdf5::write_file((dir_ / "no" / "such" / "t.h5").string(), [](const hdf5::Handle&) {}),
+      InputError);
 }
 
 TEST(Printable, ControlBytesAndBrokenUtf8AreShownAsEscapesOnOneLine) {
   EXPECT_EQ(printable("plain ascii"), "plain ascii");
   EXPECT_EQ(printable("two\nlines"), "two lines");
-  EXPECT_EQ(printable(std::string("bell\x07 nul", 9) + std::string(1, '\0')),
-            "bell\\x07 nul\\x00");
-  EXPECT_EQ(printable("\xce\xbc = 0.45, 1\xe2\x80\x93" "2"), "\xce\xbc = 0.45, 1\xe2\x80\x93" "2");
+  EXPECT_EQ(printable(std::string("bell\x07 nul", 9) + std::string(1, '\0')), "bell\\x07 nul\\x00");
+  EXPECT_EQ(printable("\xce\xbc = 0.45, 1\xe2\x80\x93"
+                      "2"),
+            "\xce\xbc = 0.45, 1\xe2\x80\x93"
+            "2");
   EXPECT_EQ(printable("\xff\xfe"), "\\xff\\xfe");
-  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");          // an overlong '/'
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");           // an overlong '/'
   EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a surrogate
   EXPECT_EQ(printable("\xc2\x85"), "\\xc2\\x85");           // a C1 control
   EXPECT_EQ(printable(std::string(1000, 'a'), 10), std::string(10, 'a') + "...");

@@ -258,7 +258,8 @@ TEST_F(DemRun, ATextBedImportsWithGrainsPressedIntoTheWallsButNotWithGrainsOutsi
   r = run_tool(quoted(tool) + " small -q --prepare-only --bed " + quoted(outside) + " -o " +
                quoted(dir_ / "bad"));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("outside.txt: grain 0 = (0.001, 0.02, 0.002) radius 0.002"), std::string::npos)
+  EXPECT_NE(r.err.find("outside.txt: grain 0 = (0.001, 0.02, 0.002) radius 0.002"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("inside the scene's container"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("bed: 3 grains"), std::string::npos) << r.out;
