@@ -15,6 +15,7 @@
 
 #include "dem/engine.hpp"
 #include "dem/impact_setup.hpp"
+#include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
 
 namespace gi::dem_run::lammps {
@@ -80,7 +81,8 @@ struct Box {
 
 void write_data(const std::string& path, const std::vector<Atom>& atoms, int types, const Box& b,
                 const dem::MaterialTable& table) {
-  std::ofstream o(path);
+  io::AtomicFile file(path);
+  std::ostream& o = file.stream();
   o << "LAMMPS data file written by dem_run\n\n"
     << atoms.size() << " atoms\n"
     << types << " atom types\n\n";
@@ -99,7 +101,13 @@ void write_data(const std::string& path, const std::vector<Atom>& atoms, int typ
     o << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k + 1, p.velocity.x,
                      p.velocity.y, p.velocity.z, p.spin.x, p.spin.y, p.spin.z);
   }
-  if (!o) throw std::runtime_error("cannot write " + path);
+  file.commit();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  io::AtomicFile file(path);
+  file.stream() << text;
+  file.commit();
 }
 
 // Everything up to the run: units, the data, the contact law per type pair, walls, integrator.
@@ -159,7 +167,7 @@ void check_walls(const Scene& scene) {
 Deck new_deck(const Scene& scene, const std::string& dir, const std::string& name,
               const std::string& output_suffix) {
   check_walls(scene);
-  fs::create_directories(dir);
+  io::make_output_directory(dir, "");
   Deck d;
   d.directory = dir;
   d.data = (fs::path(dir) / (name + ".data")).string();
@@ -241,7 +249,7 @@ Deck write_impact_deck(const Scene& scene, const std::vector<dem::ParticleSpec>&
      << fmt::format("if \"${{t}} < {:.17g}\" then \"run {} pre no post no\" \"jump SELF chunk\"\n",
                     scene.run.t_max - per_sample * d.dt, chunk)  // (within a sample of t_max: done)
      << "label done\n";
-  std::ofstream(d.input) << in.str();
+  write_text(d.input, in.str());
   return d;
 }
 
@@ -301,7 +309,7 @@ Deck write_particles_deck(const Scene& scene, const std::string& dir, const std:
      << wall_fixes(scene, table) << "fix tracks all print " << per_sample << " \"" << line
      << "\" append " << out << " screen no\n"
      << "run " << steps << '\n';
-  std::ofstream(d.input) << in.str();
+  write_text(d.input, in.str());
   return d;
 }
 
