@@ -6,6 +6,7 @@ add_library(gi_fitting
   nlopt_search.cpp
   levenberg_marquardt.cpp
   calibration.cpp
+  model_selection.cpp
   synthetic_trace.cpp
 )
 add_library(gi::fitting ALIAS gi_fitting)

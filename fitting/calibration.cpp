@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "fitting/levenberg_marquardt.hpp"
+#include "fitting/model_selection.hpp"
 #include "models/cvode_integrator.hpp"
 #include "models/depth_space_solver.hpp"
 #include "models/form_registry.hpp"
@@ -310,11 +311,23 @@ SearchResult two_stage(const std::function<double(std::span<const double>)>& glo
   }
   SearchOptions local_options = options.local;
   if (local_options.algorithm == "LM" && !residuals) local_options.algorithm = "LN_BOBYQA";
-  SearchResult local = local_options.algorithm == "LM"
-                           ? levenberg_marquardt(*residuals, from,
-                                                 {.max_evaluations = local_options.max_evaluations})
-                           : minimise_in_unit_box(local_objective, from, local_options);
+  auto polish = [&](const std::vector<double>& x) {
+    return local_options.algorithm == "LM"
+               ? levenberg_marquardt(*residuals, x,
+                                     {.max_evaluations = local_options.max_evaluations})
+               : minimise_in_unit_box(local_objective, x, local_options);
+  };
+  SearchResult local = polish(from);
   fit.evaluations += local.evaluations;
+  // A polish that stops on its budget has not converged: it goes on from where it stopped, up
+  // to kPolishRounds budgets in all, and the candidate is marked unconverged if that is not
+  // enough (model_selection.hpp).
+  constexpr int kPolishRounds = 5;
+  for (int round = 1; round < kPolishRounds && local.status == "MAXEVAL_REACHED"; ++round) {
+    SearchResult more = polish(local.x);
+    fit.evaluations += more.evaluations;
+    local = std::move(more);
+  }
   fit.local_status = local.status;
   // Compared on one objective: Levenberg–Marquardt reports its own normalisation of the RSS.
   const double at_local = local_objective(local.x);
@@ -416,7 +429,10 @@ void estimate_uncertainties(
                                    : "its uncertainty exceeds its value"));
     }
   }
-  // Kept only when every variance is finite: a null direction makes the matrix meaningless.
+  // Kept only when every parameter is identifiable: a null direction makes the matrix
+  // meaningless, and a parameter known no better than its own size makes its propagation a
+  // false precision.
+  for (const auto& e : fit.parameters) complete = complete && e.identifiable;
   if (complete) fit.covariance = std::move(covariance);
 }
 
@@ -473,9 +489,18 @@ void fill_misfits(const std::vector<Trace>& traces, const FitOptions& options, C
   }
 }
 
+double rms_force(const std::vector<Trace>& traces) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& t : traces)
+    for (double f : t.F) sum += f * f, ++n;
+  return n ? std::sqrt(sum / double(n)) : 0.0;
+}
+
 void information_criteria(CandidateFit& fit) {
   const double n = double(fit.residuals), p = double(fit.family.size());
-  const double mean = std::max(fit.rss / n, std::numeric_limits<double>::min());
+  const double mean = std::max({fit.rss / n, fit.misfit_floor * fit.misfit_floor,
+                                std::numeric_limits<double>::min()});
   fit.aic = n * std::log(mean) + 2.0 * p;
   fit.bic = n * std::log(mean) + p * std::log(n);
 }
@@ -767,6 +792,7 @@ CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
   CandidateFit fit = options.route == Route::force
                          ? force_fit(traces, std::move(family), options)
                          : trajectory_fit(traces, std::move(family), options);
+  fit.misfit_floor = options.route == Route::force ? 1e-8 * rms_force(traces) : 10.0 * options.rtol;
   information_criteria(fit);
   fill_misfits(traces, options, fit);
   fit.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -788,12 +814,7 @@ std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOpt
       if (progress) progress(fits.size() + 1, total, family.label());
       fits.push_back(fit_family(traces, std::move(family), options));
     }
-  // A candidate whose misfit is not a number is never ranked above one whose misfit is.
-  const auto key = [](const CandidateFit& c) {
-    return std::isfinite(c.bic) ? c.bic : std::numeric_limits<double>::infinity();
-  };
-  std::stable_sort(fits.begin(), fits.end(),
-                   [&](const CandidateFit& a, const CandidateFit& b) { return key(a) < key(b); });
+  rank_candidates(fits);
   if (!std::isfinite(fits.front().bic))
     throw std::runtime_error("no candidate has a finite misfit on these traces");
   return fits;

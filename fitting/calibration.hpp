@@ -79,6 +79,14 @@ struct CandidateFit {
   // square roots of the diagonal: s² (JᵀJ)⁻¹ widened as the σ are. Empty when a parameter is
   // not identifiable (it has no finite variance) or the Jacobian could not be formed.
   std::vector<double> covariance;
+  // The smallest rms residual the fit can honestly claim (the route's resolution: CVODE's
+  // tolerance on the trajectory route, whose residuals are relative to the trace's depth and v0;
+  // a relative 1e-8 of the force on the force route). AIC and BIC count a misfit below it as
+  // the floor, so that a needless parameter does not win on round-off.
+  double misfit_floor = 0.0;
+  // Why the data do not support this candidate (fitting/model_selection.hpp); empty when they
+  // do. Supported candidates rank first.
+  std::vector<std::string> unsupported;
   int evaluations = 0;  // objective evaluations, both stages
   double seconds = 0.0;
   std::string global_status, local_status;
@@ -98,7 +106,8 @@ CandidateFit fit_family(const std::vector<Trace>& traces, ModelFamily family,
 // Called before each candidate: (1-based index, total, "h + f"). The library never prints.
 using FitProgress = std::function<void(std::size_t, std::size_t, const std::string&)>;
 
-// Every h × f combination of the registry (or the lists given), best BIC first.
+// Every h × f combination of the registry (or the lists given), ranked by rank_candidates
+// (fitting/model_selection.hpp): the supported candidates first, each tier by BIC.
 std::vector<CandidateFit> fit_all(const std::vector<Trace>& traces, const FitOptions& options,
                                   std::vector<std::string> h_forms = {},
                                   std::vector<std::string> f_forms = {},

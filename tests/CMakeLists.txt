@@ -42,7 +42,8 @@ add_executable(uncertainty_test tools/uncertainty_test.cpp)
 target_link_libraries(uncertainty_test PRIVATE gi_predict gi::fitting gi_warnings GTest::gtest_main)
 gtest_discover_tests(uncertainty_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 
-add_executable(fitting_test fitting/calibration_test.cpp fitting/stress_test.cpp fitting/trace_test.cpp)
+add_executable(fitting_test fitting/calibration_test.cpp fitting/stress_test.cpp fitting/trace_test.cpp
+               fitting/model_selection_test.cpp)
 target_link_libraries(fitting_test PRIVATE gi::fitting gi_warnings GTest::gtest_main)
 gtest_discover_tests(fitting_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 

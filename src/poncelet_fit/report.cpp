@@ -32,7 +32,8 @@ void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fi
                  const std::vector<fitting::Trace>& traces) {
   if (fits.empty()) return;
   out << fmt::format(
-      "Regime comparison ({} route, {} trace{}; best BIC first; n.i. = not identifiable)\n",
+      "Regime comparison ({} route, {} trace{}; the candidates the data support first, each "
+      "group by BIC; n.i. = not identifiable)\n",
       fitting::to_string(fits.front().route), traces.size(), traces.size() == 1 ? "" : "s");
   out << fmt::format("{:>2} {:<24} {:<60} {:>9} {:>9} {:>8} {:>11} {:>11} {:>15}\n", "#", "h + f",
                      "parameters (SI) ± 1σ", "rms z mm", "rms v m/s", "rms F N", "AIC", "BIC",
@@ -70,9 +71,17 @@ void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fi
       if (h2 > 0) out << fmt::format(", h1/h2 = {:.3g}", f.value("h.h1") / h2);
       out << '\n';
     }
+    if (!f.unsupported.empty()) {
+      std::string why;
+      for (const auto& u : f.unsupported) why += (why.empty() ? "" : "; ") + u;
+      out << fmt::format("   {:<24} ranked below the supported: {}\n", "", why);
+    }
   }
   for (const auto& w : fits.front().warnings) out << "warning (best): " << w << '\n';
   out << "depth: the first trace's, fitted model (exact path) / trace; rms over all traces\n";
+  out << fmt::format(
+      "AIC, BIC: a misfit below the route's resolution (rms {:.2g}) counts as that floor\n",
+      fits.front().misfit_floor);
   out.flush();
 }
 
@@ -137,6 +146,9 @@ nlohmann::ordered_json candidate_json(const fitting::CandidateFit& fit,
   if (auto cov = covariance_json(fit); !cov.is_null()) c["covariance"] = std::move(cov);
   put_finite(c, "rss", fit.rss);
   c["residuals"] = fit.residuals;
+  c["misfit_floor"] = fit.misfit_floor;
+  c["supported"] = fit.unsupported.empty();
+  c["unsupported_because"] = fit.unsupported;
   put_finite(c, "aic", fit.aic);
   put_finite(c, "bic", fit.bic);
   c["evaluations"] = fit.evaluations;
@@ -168,8 +180,9 @@ nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fi
   nlohmann::ordered_json doc;
   const auto& best = fits.front();
   doc["note"] =
-      "Calibrated by poncelet_fit: the best candidate by BIC is 'model'; the others are "
-      "under 'candidates'.";
+      "Calibrated by poncelet_fit: 'model' is the first-ranked candidate (the candidates the data "
+      "support first, each group by BIC; fitting/model_selection.hpp); the others are under "
+      "'candidates'.";
   doc["model"] = io::model_to_json(best.model(traces.front()));
   if (auto cov = covariance_json(best); !cov.is_null()) doc["covariance"] = std::move(cov);
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();

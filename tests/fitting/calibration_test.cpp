@@ -113,7 +113,12 @@ TEST(Calibration, TrueFormWinsTheBicComparison) {
     const auto fits = fitting::fit_all({trace}, FitOptions{});
     ASSERT_EQ(fits.size(), 8u);
     EXPECT_EQ(fits.front().family.label(), h + " + " + f);
-    for (std::size_t i = 1; i < fits.size(); ++i) EXPECT_LE(fits[i - 1].bic, fits[i].bic);
+    // By BIC within each group: the supported candidates, then the rest.
+    for (std::size_t i = 1; i < fits.size(); ++i) {
+      if (fits[i - 1].unsupported.empty() == fits[i].unsupported.empty()) {
+        EXPECT_LE(fits[i - 1].bic, fits[i].bic);
+      }
+    }
   }
 }
 
