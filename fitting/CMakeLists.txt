@@ -7,6 +7,7 @@ add_library(gi_fitting
   levenberg_marquardt.cpp
   calibration.cpp
   model_selection.cpp
+  form_error.cpp
   synthetic_trace.cpp
 )
 add_library(gi::fitting ALIAS gi_fitting)

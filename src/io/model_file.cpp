@@ -213,6 +213,30 @@ std::optional<ParameterCovariance> parse_covariance(const json& document,
   return out;
 }
 
+std::optional<models::FormError> parse_form_error(const json& document, const std::string& source) {
+  if (!document.is_object() || !document.contains("form_error")) return std::nullopt;
+  const json& e = require_object(document, "form_error", "", source);
+  reject_unknown_keys(e, {"note", "depth_relative", "t_stop_relative", "traces"}, "form_error.",
+                      source);
+  models::FormError out;
+  for (const char* key : {"depth_relative", "t_stop_relative"}) {
+    if (!e.contains(key))
+      throw InputError(source, std::string("form_error.") + key, "",
+                       "missing; a relative error >= 0");
+    const double x = read_number(e, key, "form_error.", source);
+    if (!(x >= 0.0 && x <= 100.0))
+      throw InputError(source, std::string("form_error.") + key, shown(e.at(key)),
+                       "expected a relative error in [0, 100]");
+    (std::string(key) == "depth_relative" ? out.depth : out.t_stop) = x;
+  }
+  if (!e.contains("traces") || !e.at("traces").is_number_unsigned() ||
+      e.at("traces").get<std::uint64_t>() < 3 || e.at("traces").get<std::uint64_t>() > 1000000)
+    throw InputError(source, "form_error.traces", e.contains("traces") ? shown(e.at("traces")) : "",
+                     "expected the number of left-out traces, at least 3");
+  out.traces = e.at("traces").get<std::size_t>();
+  return out;
+}
+
 namespace {
 // Deeper than any model file needs; a deeper document is rejected while it is parsed, before
 // it is built.
@@ -253,8 +277,9 @@ models::PonceletModel read_model_file(const std::filesystem::path& path) {
 
 ModelDocument read_model_document(const std::filesystem::path& path) {
   const json document = parse_file(path);
-  ModelDocument out{parse_model(document, path.string()), std::nullopt};
+  ModelDocument out{parse_model(document, path.string()), std::nullopt, std::nullopt};
   out.covariance = parse_covariance(document, out.model, path.string());
+  out.form_error = parse_form_error(document, path.string());
   return out;
 }
 

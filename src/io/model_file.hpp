@@ -30,6 +30,10 @@ using models::ParameterCovariance;
 // The document's "covariance" checked against `model` (known names, a square, finite,
 // symmetric matrix with a non-negative diagonal); nullopt when the key is absent. Throws
 // InputError naming `source` and the key path.
+// "form_error" beside "model" (poncelet_fit's leave-one-out): relative errors of depth and
+// t_stop in [0, 100] and the count of left-out traces; nullopt when absent.
+std::optional<models::FormError> parse_form_error(const nlohmann::json& document,
+                                                  const std::string& source);
 std::optional<ParameterCovariance> parse_covariance(const nlohmann::json& document,
                                                     const models::PonceletModel& model,
                                                     const std::string& source);
@@ -37,6 +41,7 @@ std::optional<ParameterCovariance> parse_covariance(const nlohmann::json& docume
 struct ModelDocument {
   models::PonceletModel model;
   std::optional<ParameterCovariance> covariance;
+  std::optional<models::FormError> form_error;  // "form_error" beside "model", when present
 };
 ModelDocument read_model_document(const std::filesystem::path& path);
 

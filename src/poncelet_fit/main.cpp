@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fitting/calibration.hpp"
+#include "fitting/form_error.hpp"
 #include "generated/version.hpp"
 #include "models/form_registry.hpp"
 #include "src/io/atomic_file.hpp"
@@ -138,10 +139,28 @@ int run(const Arguments& a, const std::vector<std::string>& command) {
     std::cout.flush();
   }
 
+  // The first-ranked form's out-of-sample error, each trace left out in turn (3 or more).
+  std::optional<gi::models::FormError> form_error;
+  if (traces.size() >= 3) {
+    if (show_progress) std::cerr << "\rponcelet_fit: leave-one-out of the first form" << std::flush;
+    form_error = gi::fitting::leave_one_out(traces, fits.front().family, options);
+    if (show_progress) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
+    if (form_error)
+      std::cout << fmt::format(
+          "form error of {} (each of the {} traces left out of the fit and predicted): depth "
+          "{:.2f} %, t_stop {:.2f} % (rms); the honest error bar of a prediction, beside the "
+          "fit's sigma\n",
+          fits.front().family.label(), form_error->traces, 100.0 * form_error->depth,
+          100.0 * form_error->t_stop);
+    else
+      std::cout << fmt::format("form error of {}: not known (a left-out prediction did not stop)\n",
+                               fits.front().family.label());
+  }
+
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.output.empty()) {
-    auto doc = gi::fit_tool::fit_document(fits, traces, {command, options, seconds});
+    auto doc = gi::fit_tool::fit_document(fits, traces, {command, options, seconds, form_error});
     if (!per_trace.empty()) doc["per_trace"] = per_trace;
     gi::io::AtomicFile file(a.output);
     file.stream() << doc.dump(2) << '\n';

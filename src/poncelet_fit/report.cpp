@@ -185,6 +185,15 @@ nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fi
       "'candidates'.";
   doc["model"] = io::model_to_json(best.model(traces.front()));
   if (auto cov = covariance_json(best); !cov.is_null()) doc["covariance"] = std::move(cov);
+  if (run.form_error)
+    doc["form_error"] = {
+        {"note",
+         "the out-of-sample error of the model's form: each of the traces left out of the fit "
+         "in turn and predicted; rms of |predicted / measured - 1| (relative). predict_depth "
+         "--uncertainty gives it as depth_form_sigma and t_stop_form_sigma"},
+        {"depth_relative", run.form_error->depth},
+        {"t_stop_relative", run.form_error->t_stop},
+        {"traces", run.form_error->traces}};
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const auto& t : traces)
     inputs.push_back({{"file", t.source},

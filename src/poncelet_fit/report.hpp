@@ -3,12 +3,14 @@
 // metadata and candidates, and the SVG figures. Pure formatting over fitting results.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "fitting/calibration.hpp"
 #include "fitting/trace.hpp"
+#include "models/parameter_covariance.hpp"
 
 namespace gi::fit_tool {
 
@@ -16,9 +18,10 @@ struct RunInfo {
   std::vector<std::string> command;  // argv
   fitting::FitOptions options;
   double seconds = 0.0;
+  std::optional<models::FormError> form_error;  // of the first-ranked form, leave-one-out
 };
 
-// The regime comparison: one row per candidate, best BIC first.
+// The regime comparison: one row per candidate, in their rank (fitting/model_selection.hpp).
 void print_table(std::ostream& out, const std::vector<fitting::CandidateFit>& fits,
                  const std::vector<fitting::Trace>& traces);
 

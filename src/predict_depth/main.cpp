@@ -81,10 +81,12 @@ int run(const Arguments& a) {
   if (!a.trajectory.empty()) gi::io::check_output_file(a.trajectory, "--trajectory");
   auto document = gi::io::read_model_document(a.model_path);
   const auto& model = document.model;
-  if (a.uncertainty && !document.covariance)
+  if (a.uncertainty && !document.covariance && !document.form_error)
     throw InputError(a.model_path, "covariance", "",
-                     "missing; --uncertainty needs the fit's parameter covariance, which "
-                     "poncelet_fit writes beside \"model\" when every parameter is identifiable");
+                     "missing, and so is form_error; --uncertainty needs the fit's parameter "
+                     "covariance (poncelet_fit writes it beside \"model\" when every parameter "
+                     "is identifiable) or the form's error (written for a fit to 3 or more "
+                     "traces)");
 
   std::vector<double> speeds = parse_list("--v0", a.speeds);
   for (double v : speeds)
@@ -129,7 +131,10 @@ int run(const Arguments& a) {
     for (const auto& e : options.uehara->validate()) throw InputError(option_message(e));
   }
 
-  if (a.uncertainty) options.covariance = std::move(document.covariance);
+  if (a.uncertainty) {
+    options.covariance = std::move(document.covariance);
+    options.form_error = document.form_error;
+  }
 
   const auto rows = gi::predict::predict(model, speeds, options);
 
@@ -234,8 +239,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2, 10000000))
       ->capture_default_str();
   app.add_flag("--uncertainty", a.uncertainty,
-               "add depth_sigma and t_stop_sigma: the fit's parameter covariance (from the model "
-               "file) propagated linearly; the fit's statistical error, not the model form's");
+               "add depth_sigma and t_stop_sigma, the fit's statistical error (its parameter "
+               "covariance from the model file, propagated linearly), and depth_form_sigma and "
+               "t_stop_form_sigma, the form's own error (its leave-one-out misses); each where "
+               "the model file has it");
   auto* uehara = app.add_option_group("Uehara's law", "all four add the column uehara_depth");
   uehara->add_option("--mu", a.mu, "grain friction coefficient");
   uehara->add_option("--rho-p", a.rho_p, "projectile density, kg/m^3");

@@ -89,6 +89,9 @@ std::vector<Prediction> predict(const models::PonceletModel& model, std::span<co
     if (options.uehara) row.uehara_depth = models::uehara_depth(*options.uehara, v0, model.gravity);
     if (options.covariance)
       row.spread = propagate(model, *options.covariance, v0, row.result, solve);
+    if (options.form_error && row.result.stopped())
+      row.form_spread = Spread{options.form_error->depth * row.result.depth,
+                               options.form_error->t_stop * row.result.time};
     rows.push_back(std::move(row));
   }
   return rows;
@@ -108,12 +111,16 @@ void write_csv(std::ostream& out, const models::PonceletModel& model,
                std::span<const Prediction> rows, int precision) {
   const bool switches = has_switch(model);
   const bool uehara = !rows.empty() && rows.front().uehara_depth.has_value();
-  bool spread = false;
-  for (const auto& row : rows) spread = spread || row.spread.has_value();
+  bool spread = false, form = false;
+  for (const auto& row : rows) {
+    spread = spread || row.spread.has_value();
+    form = form || row.form_spread.has_value();
+  }
   std::string buffer = "v0,depth,t_stop,end";
   if (switches) buffer += ",t_switch,v_switch";
   if (uehara) buffer += ",uehara_depth";
   if (spread) buffer += ",depth_sigma,t_stop_sigma";
+  if (form) buffer += ",depth_form_sigma,t_stop_form_sigma";
   buffer += '\n';
   for (const auto& row : rows) {
     append_number(buffer, row.v0, precision);
@@ -141,6 +148,12 @@ void write_csv(std::ostream& out, const models::PonceletModel& model,
       buffer += ',';
       if (row.spread) append_number(buffer, row.spread->time, precision);
     }
+    if (form) {
+      buffer += ',';
+      if (row.form_spread) append_number(buffer, row.form_spread->depth, precision);
+      buffer += ',';
+      if (row.form_spread) append_number(buffer, row.form_spread->time, precision);
+    }
     buffer += '\n';
     if (buffer.size() > (1 << 16)) {
       out << buffer;
@@ -156,23 +169,32 @@ void write_json(std::ostream& out, const models::PonceletModel& model,
   const bool switches = has_switch(model);
   json doc;
   doc["model"] = model.describe();
-  doc["units"] = {{"v0", "m/s"},        {"depth", "m"},       {"t_stop", "s"},
-                  {"t_switch", "s"},    {"v_switch", "m/s"},  {"uehara_depth", "m"},
-                  {"depth_sigma", "m"}, {"t_stop_sigma", "s"}};
+  doc["units"] = {{"v0", "m/s"},
+                  {"depth", "m"},
+                  {"t_stop", "s"},
+                  {"t_switch", "s"},
+                  {"v_switch", "m/s"},
+                  {"uehara_depth", "m"},
+                  {"depth_sigma", "m"},
+                  {"t_stop_sigma", "s"},
+                  {"depth_form_sigma", "m"},
+                  {"t_stop_form_sigma", "s"}};
   json list = json::array();
   for (const auto& row : rows) {
     json r = {{"v0", row.v0},
               {"depth", row.result.depth},
               {"t_stop", row.result.time},
               {"end", models::to_string(row.result.end)}};
-    if (switches) {
-      r["t_switch"] = row.result.switch_times.empty() ? json() : json(row.result.switch_times[0]);
-      r["v_switch"] = row.result.switch_speeds.empty() ? json() : json(row.result.switch_speeds[0]);
-    }
+    if (switches && !row.result.switch_times.empty()) r["t_switch"] = row.result.switch_times[0];
+    if (switches && !row.result.switch_speeds.empty()) r["v_switch"] = row.result.switch_speeds[0];
     if (row.uehara_depth) r["uehara_depth"] = *row.uehara_depth;
     if (row.spread) {
       r["depth_sigma"] = row.spread->depth;
       r["t_stop_sigma"] = row.spread->time;
+    }
+    if (row.form_spread) {
+      r["depth_form_sigma"] = row.form_spread->depth;
+      r["t_stop_form_sigma"] = row.form_spread->time;
     }
     list.push_back(std::move(r));
   }

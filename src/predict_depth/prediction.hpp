@@ -25,6 +25,8 @@ struct PredictOptions {
   std::optional<models::UeharaMaterial> uehara;  // adds Uehara's depth as a column
   // The fit's parameter covariance: adds the 1-σ spread of depth and t_stop (propagated).
   std::optional<models::ParameterCovariance> covariance;
+  // The form's out-of-sample error: adds depth_form_sigma and t_stop_form_sigma.
+  std::optional<models::FormError> form_error;
 };
 
 // How depth and t_stop spread with the fitted parameters: σ² = gᵀ C g, the gradient g by
@@ -40,8 +42,9 @@ struct Prediction {
   double v0 = 0.0;
   models::ImpactResult result;
   std::optional<double> uehara_depth;
-  std::string note;              // set when the exact path failed and CVODE answered instead
-  std::optional<Spread> spread;  // with a covariance, when the impact stopped
+  std::string note;                   // set when the exact path failed and CVODE answered instead
+  std::optional<Spread> spread;       // with a covariance, when the impact stopped
+  std::optional<Spread> form_spread;  // with a form error, when the impact stopped
 };
 
 std::vector<Prediction> predict(const models::PonceletModel& model, std::span<const double> speeds,
@@ -55,12 +58,12 @@ std::optional<Spread> propagate(const models::PonceletModel& model,
                                 const models::ImpactResult& base, const Solve& solve);
 
 // CSV with a header line: v0,depth,t_stop,end[,t_switch,v_switch][,uehara_depth]
-// [,depth_sigma,t_stop_sigma] (SI units).
+// [,depth_sigma,t_stop_sigma][,depth_form_sigma,t_stop_form_sigma] (SI units).
 // t_switch and v_switch are empty where the switch depth was not reached.
 void write_csv(std::ostream& out, const models::PonceletModel& model,
                std::span<const Prediction> rows, int precision);
 // {"model": "...", "units": {...}, "rows": [{...}, ...]}, numbers round-trip exact;
-// absent values are null.
+// a value that does not apply to a row (no switch reached, no spread) is left out.
 void write_json(std::ostream& out, const models::PonceletModel& model,
                 std::span<const Prediction> rows);
 

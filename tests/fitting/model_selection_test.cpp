@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fitting/form_error.hpp"
 #include "fitting/synthetic_trace.hpp"
 #include "models/form_registry.hpp"
 
@@ -95,8 +96,7 @@ TEST_P(EveryFormPicksItself, WithCorrelatedNoise) {
   EXPECT_TRUE(fits.front().unsupported.empty()) << ranking(fits);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, EveryFormPicksItself, testing::ValuesIn(every_form()),
-                         name_of);
+INSTANTIATE_TEST_SUITE_P(Registry, EveryFormPicksItself, testing::ValuesIn(every_form()), name_of);
 
 TEST(ModelSelection, TheNestedSimplerFormRanksAboveTheRicherAndTheTableSaysWhy) {
   // The case that BIC alone gets wrong: a noise-free constant h + quadratic f, where a
@@ -182,6 +182,25 @@ TEST(ModelSelection, SupportedFirstEachGroupByBicAndANanLast) {
   const double expected[] = {-20.0, -10.0, -90.0, -50.0};
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(fits[i].bic, expected[i]) << i;
   EXPECT_TRUE(std::isnan(fits[4].bic));
+}
+
+TEST(FormError, LeaveOneOutIsRoundOffForTheTrueFormAndLargeForAWrongOne) {
+  const auto truth_model =
+      ModelFamily("two-regime", "linear").model({1.6, 0.55, 0.012, 600.0}, mass, g);
+  std::vector<fitting::Trace> traces;
+  for (double v0 : {1.0, 2.0, 3.0, 4.0})
+    traces.push_back(fitting::synthesize_trace(truth_model, v0, {.samples = 600}));
+  const auto own = fitting::leave_one_out(traces, ModelFamily("two-regime", "linear"), {});
+  ASSERT_TRUE(own);
+  EXPECT_EQ(own->traces, 4u);
+  EXPECT_LT(own->depth, 1e-4);
+  // The trace's stop is its first sample at 1 % of v0, a little before the model's v = 0.
+  EXPECT_LT(own->t_stop, 0.05);
+  const auto wrong = fitting::leave_one_out(traces, ModelFamily("constant", "quadratic"), {});
+  ASSERT_TRUE(wrong);
+  EXPECT_GT(wrong->depth, 10.0 * own->depth + 1e-3);
+  EXPECT_FALSE(
+      fitting::leave_one_out({traces[0], traces[1]}, ModelFamily("constant", "linear"), {}));
 }
 
 }  // namespace

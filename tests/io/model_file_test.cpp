@@ -97,5 +97,31 @@ TEST(ModelFile, CovarianceIsReadAndCheckedAgainstTheModel) {
             "m.json: covariance.extra = 2: unknown key; expected one of: matrix, note, parameters");
 }
 
+TEST(ModelFile, FormErrorIsReadAndEachBadEntryNamed) {
+  const json good = json::parse(R"({"model": {"mass": 0.05, "h": {"form": "constant", "h": 1},
+      "f": {"form": "linear", "k": 10}},
+      "form_error": {"note": "x", "depth_relative": 0.2, "t_stop_relative": 0.25, "traces": 3}})");
+  const auto e = parse_form_error(good, "m.json");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->depth, 0.2);
+  EXPECT_EQ(e->t_stop, 0.25);
+  EXPECT_EQ(e->traces, 3u);
+  EXPECT_FALSE(parse_form_error(json::parse(R"({"model": {}})"), "m.json"));
+  auto bad = [&](const char* key, json value, const char* says) {
+    json doc = good;
+    doc["form_error"][key] = value;
+    try {
+      parse_form_error(doc, "m.json");
+      ADD_FAILURE() << key << " = " << value.dump() << " accepted";
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find(says), std::string::npos) << err.what();
+    }
+  };
+  bad("depth_relative", -0.1, "m.json: form_error.depth_relative = -0.1: expected a relative");
+  bad("t_stop_relative", "big", "form_error.t_stop_relative = \"big\": expected a number");
+  bad("traces", 2, "form_error.traces = 2: expected the number of left-out traces");
+  bad("sigma", 1, "form_error.sigma = 1: unknown key");
+}
+
 }  // namespace
 }  // namespace gi::io

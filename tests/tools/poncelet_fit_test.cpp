@@ -157,5 +157,61 @@ TEST(PonceletFitBadInput, EveryMalformedTraceGetsOneClearLine) {
   EXPECT_NE(bad_algorithm.err.find("GN_NOPE"), std::string::npos);
 }
 
+// The main job's question on the small scene's committed DEM traces (block means of its
+// impacts at 1, 2 and 3 m/s): the first-ranked model is one the data support, and its prediction
+// for the committed 4 m/s impact, which the fit never saw, lies within 2 sigma of the DEM when
+// sigma includes the form's own error (its leave-one-out misses).
+TEST_F(PonceletFit, TheSmallScenesFirstRankedModelIsSupportedAndPredictsAnUnseenSpeed) {
+  const auto traces = data / "reference" / "small" / "traces";
+  const auto model = dir_ / "model.json";
+  const auto r = run_tool(quoted(fit_tool) + " " + quoted(traces / "D10-v1.csv") + " " +
+                          quoted(traces / "D10-v2.csv") + " " + quoted(traces / "D10-v3.csv") +
+                          " -q -o " + quoted(model));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(model);
+  const auto doc = nlohmann::json::parse(in);
+  const auto& best = doc["candidates"][0];
+  EXPECT_TRUE(best["supported"].get<bool>()) << best["unsupported_because"];
+  for (const auto& [name, p] : best["parameters"].items()) {
+    EXPECT_TRUE(p["identifiable"].get<bool>()) << name;
+    EXPECT_FALSE(p["at_bound"].get<bool>()) << name;
+  }
+  ASSERT_TRUE(doc.contains("form_error")) << r.out;
+  EXPECT_EQ(doc["form_error"]["traces"], 3);
+
+  const auto p = run_tool(quoted(predict_tool) + " " + quoted(model) + " --v0 4 --uncertainty");
+  ASSERT_EQ(p.status, 0) << p.err;
+  std::istringstream rows(p.out);
+  std::string header, row;
+  std::getline(rows, header);
+  std::getline(rows, row);
+  auto column = [&](const std::string& name) {
+    std::istringstream h(header), v(row);
+    std::string key, value;
+    while (std::getline(h, key, ',') && std::getline(v, value, ','))
+      if (key == name) return std::stod(value);
+    ADD_FAILURE() << "no column " << name << " in " << header;
+    return 0.0;
+  };
+  double dem_depth = 0.0, dem_time = 0.0;
+  {
+    std::ifstream csv(traces / "D10-v4.csv");
+    for (std::string line; std::getline(csv, line) && line.rfind("#", 0) == 0;) {
+      if (line.rfind("# depth=", 0) == 0) dem_depth = std::stod(line.substr(8));
+      if (line.rfind("# t_stop=", 0) == 0) dem_time = std::stod(line.substr(9));
+    }
+  }
+  ASSERT_GT(dem_depth, 0.0);
+  ASSERT_GT(dem_time, 0.0);
+  const double sd = std::hypot(column("depth_sigma"), column("depth_form_sigma"));
+  const double st = std::hypot(column("t_stop_sigma"), column("t_stop_form_sigma"));
+  EXPECT_LT(std::abs(column("depth") - dem_depth), 2.0 * sd)
+      << column("depth") << " against " << dem_depth << " (sigma " << sd << ")";
+  EXPECT_LT(std::abs(column("t_stop") - dem_time), 2.0 * st)
+      << column("t_stop") << " against " << dem_time << " (sigma " << st << ")";
+  // The fit's sigma alone would not cover the miss: the form's error is what makes it honest.
+  EXPECT_GT(std::abs(column("depth") - dem_depth), 2.0 * column("depth_sigma"));
+}
+
 }  // namespace
 }  // namespace gi::testing

@@ -195,8 +195,8 @@ TEST(PredictDepth, UncertaintyColumnsFromTheFilesCovariance) {
       run_tool(quoted(tool) + " " + quoted(data / "models" / "example-two-regime.json") +
                " --v0 3 --uncertainty");
   EXPECT_EQ(refused.status, 2);
-  EXPECT_NE(refused.err.find("covariance: missing; --uncertainty needs the fit's parameter "
-                             "covariance"),
+  EXPECT_NE(refused.err.find("covariance: missing, and so is form_error; --uncertainty needs "
+                             "the fit's parameter covariance"),
             std::string::npos)
       << refused.err;
   // k alone uncertain: σ_d = |∂d/∂k| σ_k, here against a difference quotient of two runs.
@@ -234,7 +234,21 @@ TEST(PredictDepth, UncertaintyColumnsFromTheFilesCovariance) {
   ASSERT_NE(at, std::string::npos) << j.out;
   EXPECT_NEAR(std::stod(j.out.substr(at + 15)), std::stod(rows[1][4]),
               1e-9 * std::stod(rows[1][4]));
-  for (const char* f : {"gi_cov.json", "gi_lo.json", "gi_hi.json"})
+  // The form's error alone: its relative misses times each prediction, in columns of their own.
+  const auto form = write("gi_form.json", 60.0,
+                          R"(, "form_error": {"depth_relative": 0.1, "t_stop_relative": 0.2,
+                              "traces": 3})");
+  const auto fr = run_tool(quoted(tool) + " " + quoted(form) + " --v0 2,5 --uncertainty");
+  ASSERT_EQ(fr.status, 0) << fr.err;
+  const auto frows = parse_csv(fr.out);
+  ASSERT_EQ(frows.size(), 3u);
+  EXPECT_EQ(frows[0][4], "depth_form_sigma");
+  EXPECT_EQ(frows[0][5], "t_stop_form_sigma");
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_NEAR(std::stod(frows[i][4]), 0.1 * std::stod(frows[i][1]), 1e-9);
+    EXPECT_NEAR(std::stod(frows[i][5]), 0.2 * std::stod(frows[i][2]), 1e-9);
+  }
+  for (const char* f : {"gi_cov.json", "gi_lo.json", "gi_hi.json", "gi_form.json"})
     std::filesystem::remove(dir / f);
 }
 
