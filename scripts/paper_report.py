@@ -756,9 +756,11 @@ def model_table(fit_json, label, lines):
         return None
     with open(fit_json) as fh:
         data = json.load(fh)
-    lines += [f"### {label}: every h × f form, joint fit, best BIC first\n",
-              "| h + f | parameters | BIC | rms z (mm) | depth fit / DEM (mm, first trace) |",
-              "| --- | --- | --- | --- | --- |"]
+    lines += [f"### {label}: every h × f form, joint fit; the forms the data support first, "
+              "each group by BIC\n",
+              "| h + f | parameters | BIC | rms z (mm) | depth fit / DEM (mm, first trace) | "
+              "supported |",
+              "| --- | --- | --- | --- | --- | --- |"]
     for c in data.get("candidates", []):
         params = ", ".join(f"{n.split('.')[-1]} = {num(p.get('value'), '.4g')} ± {num(p.get('sigma'), '.2g')}"
                            + ("" if p.get("identifiable", True) else " (n.i.)")
@@ -770,7 +772,9 @@ def model_table(fit_json, label, lines):
         lines.append(f"| {c['h']} + {c['f']} | {params} | {num(c.get('bic'), '.1f')} | "
                      f"{num(mm(t0.get('rms_z')), '.3f')} | "
                      f"{num(mm(t0.get('model_depth')), '.2f') if stopped else 'no stop'} / "
-                     f"{num(mm(t0.get('trace_depth')), '.2f')} |")
+                     f"{num(mm(t0.get('trace_depth')), '.2f')} | "
+                     + ("yes" if c.get("supported", True)
+                        else "no: " + "; ".join(c.get("unsupported_because", []))) + " |")
     lines.append("")
     return data
 
