@@ -146,7 +146,7 @@ struct CvodeIntegrator::Impl {
         // CVODE keeps h unchanged while the ratio it proposes is below 1.5 (so that a matrix
         // need not be refactored); Adams with fixed-point iteration has no matrix, and taking
         // every growth above 5 % cuts the steps by 15 % at rtol 1e-8 (75 -> 64 on the bench's
-        // model) and the depth error from 4.5e-8 to 2e-9 (docs/benchmarks.md, session 17).
+        // model) and the depth error from 4.5e-8 to 2e-9 (docs/benchmarks.md).
         check(CVodeSetEtaFixedStepBounds(mem, 0.0, 1.05), "CVodeSetEtaFixedStepBounds");
       }
       check(CVodeRootInit(mem, 3, roots), "CVodeRootInit");

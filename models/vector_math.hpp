@@ -6,7 +6,7 @@
 // result is the same on every call on one machine, whatever the order or the thread, but may
 // differ in its last bits from the scalar function and between machines with and without AVX2.
 // The exact depth-space solver evaluates its quadrature nodes through these: with AVX2 an erfc
-// takes 5-7x less time than std::erfc (models_bench, benchmarks.md, session 22).
+// takes 5-7x less time than std::erfc (models_bench, benchmarks.md).
 
 #include <cstddef>
 

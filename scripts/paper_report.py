@@ -75,7 +75,7 @@ def read_commented_csv(path):
 
 def load_reference_trace(path):
     """An impact from a committed block-mean trace (write_reference's CSV): the runs of earlier
-    sessions, whose HDF5 files are gone, still enter the figures, the fits and the summary."""
+    runs, whose HDF5 files are gone, still enter the figures, the fits and the summary."""
     meta, data = read_commented_csv(path)
     number = lambda key, default=math.nan: float(meta.get(key, default))  # noqa: E731
     item = {"path": path, "v0": number("v0"), "mass": number("mass"),
@@ -281,7 +281,7 @@ def save(fig, out, name):
 
 def bed_stats(bed_path, reference=None):
     """The bed's statistics: from its HDF5 file, else from the committed summary's bed (a
-    results folder of an earlier session); None when neither has them."""
+    results folder of an earlier run); None when neither has them."""
     if os.path.exists(bed_path):
         with h5py.File(bed_path, "r") as f:
             return {"coordination_histogram": f["coordination_histogram"][:].tolist(),
@@ -788,7 +788,7 @@ def read_holdout(out_dir, label):
         return forms
     with open(path) as fh:
         for r in csv.DictReader(fh):
-            sigma = r.get("depth_sigma") or ""  # absent in tables of earlier sessions
+            sigma = r.get("depth_sigma") or ""  # absent in tables written without it
             forms.setdefault(f"{r['h']} + {r['f']}", []).append(
                 {"v0": float(r["v0"]), "depth": float(r["depth"]), "t_stop": float(r["t_stop"]),
                  "end": r["end"], "depth_sigma": float(sigma) if sigma else None})
@@ -1013,7 +1013,7 @@ def main():
                      "fraction, 10 % spread of t_stop, 0.05 of the 1/3 exponent, 25 % of the ratio of the "
                      "v² coefficients.) Each speed is a single impact, and a single impact is one draw: "
                      "on s1, runs whose time steps differ by one part in a million scatter by 2 % in "
-                     "depth and 4 % in t_stop (docs/benchmarks.md, session 11), so differences of that "
+                     "depth and 4 % in t_stop (docs/benchmarks.md), so differences of that "
                      "size here are not resolved.\n")
         missing = missing_impacts(a.planned, {"D10": d10, "D5": d5})
         summary["missing_impacts"] = missing
@@ -1026,7 +1026,7 @@ def main():
         lines[2:2] = table
     summary["verdicts"] = [{"paper": a, "ours": b, "verdict": c} for a, b, c in VERDICTS]
     sources = [os.path.join(out, "timings.csv")]
-    if a.reference:  # earlier sessions' parts first
+    if a.reference:  # earlier runs' parts first
         sources.insert(0, os.path.join(a.reference, "timings.csv"))
     rows = timing_rows(sources)
     if rows:
@@ -1071,7 +1071,7 @@ def timing_rows(paths):
 
 
 def merge_timings(ref_path, out_path):
-    """The committed timings keep the rows of earlier sessions; this run's are appended."""
+    """The committed timings keep the rows of earlier runs; this run's are appended."""
     rows = timing_rows([ref_path, out_path])
     with open(ref_path, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=["part", "item", "seconds", "finished"],
@@ -1114,7 +1114,7 @@ def write_traces(ref, d10, d5, blocks):
     for label, group in (("D10", d10), ("D5", d5)):
         for i in group:
             if i.get("from_reference"):
-                continue  # already there, from an earlier session
+                continue  # already there, from an earlier run
             # Means over `blocks` consecutive blocks of samples, each row with its duration, so that
             # the impulse Σ F duration is the trace's own ∫ F dt (the tests check it against
             # m (v0 - v) + m g t, Newton's law for the projectile).

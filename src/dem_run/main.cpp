@@ -147,7 +147,7 @@ Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::pa
 
 // Independent impacts side by side never meet; threads inside one impact meet at every step and
 // stop paying below run.min_particles_per_thread particles per thread. Measured on two cores
-// with two speeds (docs/benchmarks.md, session 12), side by side finishes 1.36x sooner than one
+// with two speeds (docs/benchmarks.md), side by side finishes 1.36x sooner than one
 // at a time on two threads at 8000 grains, 1.23x at 30 000 and 1.11-1.23x at 124 000. So: as
 // many impacts side by side as there are cores, while there are enough speeds; threads inside an
 // impact only for the cores left over. Results are the same bits either way.

@@ -79,9 +79,9 @@ TEST_P(SphereSphere, MatchesHertzTheoryAtTheAutomaticStep) {
   const double meff = ma * mb / (ma + mb);
   const double reff = hc.radius_a * hc.radius_b / (hc.radius_a + hc.radius_b);
   const double estar = mt.pair(0, 0).effective_modulus;
-  // The issue's form of the theory, 2.87 (m*²/(R* E*² v))^{1/5}, and our exact constant.
-  const double tc_issue = 2.87 * std::pow(meff * meff / (reff * estar * estar * hc.speed), 0.2);
-  EXPECT_NEAR(hertz_contact_time(meff, reff, estar, hc.speed) / tc_issue, 1.0, 1e-3);
+  // The textbook form of the theory, 2.87 (m*²/(R* E*² v))^{1/5}, and our exact constant.
+  const double tc_textbook = 2.87 * std::pow(meff * meff / (reff * estar * estar * hc.speed), 0.2);
+  EXPECT_NEAR(hertz_contact_time(meff, reff, estar, hc.speed) / tc_textbook, 1.0, 1e-3);
   EXPECT_NEAR(c.duration / hertz_contact_time(meff, reff, estar, hc.speed), 1.0, 0.01);
   EXPECT_NEAR(c.max_overlap / hertz_max_overlap(meff, reff, estar, hc.speed), 1.0, 0.01);
   EXPECT_NEAR(c.peak_force / hertz_peak_force(meff, reff, estar, hc.speed), 1.0, 0.01);

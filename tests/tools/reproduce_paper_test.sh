@@ -58,7 +58,7 @@ grep -q "| the 1/3 law departs at larger H, more so for the smaller projectile |
   >"$out/log2" 2>&1
 [ "$(grep -c 'done (' "$out/log2")" = 7 ] || { cat "$out/log2"; fail "the second run did not skip the 7 impacts"; }
 grep -q "is up to date" "$out/log2" || fail "the second run refitted unchanged traces"
-# A later session: a new results folder, no bed, only the committed copy. Nothing is rerun; the
+# A later run: a new results folder, no bed, only the committed copy. Nothing is rerun; the
 # fits, the report (every figure, the force chains included) and the summary use the copy.
 "$root/scripts/reproduce-paper" --scale small --no-build --out "$out/later" --reference "$out/ref" \
   --parts D10,D5,fit,predict,report >"$out/log3" 2>&1 || { cat "$out/log3"; fail "the later run failed"; }
