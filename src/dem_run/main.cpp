@@ -189,8 +189,8 @@ int plan(const Arguments& a, const Scene& scene, const std::filesystem::path& di
                scene.name, bed_path, bed->grains.size(), side_by_side, per_impact);
   else
     fmt::print(
-        "plan: {}; no bed yet at {}: `dem_run {} --prepare-only` prepares it first (on the paper "
-        "bed, about 30 min on two cores), so the cost per step is not measured\n",
+        "plan: {}; no bed yet at {}: `dem_run {} --prepare-only` prepares it first, so the cost "
+        "per step is not measured\n",
         scene.name, bed_path, a.scene);
   const std::vector<gi::dem::SpringRecord> none;
   fmt::print("\n| v0 (m/s) | dt (s) | steps to t_max = {:g} s | s per step | wall to t_max |\n",
