@@ -5,7 +5,7 @@ Reads the snapshots of one impact file written by dem_run (output.snapshots) and
 each snapshot, the grains' speeds and net forces (contacts + gravity, over the grain's weight)
 in shells of distance from the impact point (the projectile's axis at the bed surface), with
 the share of grains that meet given sleeping thresholds. It answers "could these grains
-sleep?" before paying for a sleeping run (docs/benchmarks.md, the paper-bed sleeping section).
+sleep?" before paying for a sleeping run (docs/benchmarks.md, "DEM engine", on sleeping).
 
     scripts/bed_motion.py dem-output/paper-D10/impact-v5.h5
     scripts/bed_motion.py FILE --speed 1e-3 --force-ratio 0.5 --shells 0.03,0.05,0.08,0.11,0.15
