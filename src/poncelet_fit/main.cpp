@@ -34,6 +34,7 @@ struct Arguments {
   bool each = false;
   std::string output;
   std::string plot_dir;
+  bool no_form_error = false;
   bool quiet = false;
   bool list_forms = false;
   gi::fitting::FitOptions options;
@@ -141,7 +142,7 @@ int run(const Arguments& a, const std::vector<std::string>& command) {
 
   // The first-ranked form's out-of-sample error, each trace left out in turn (3 or more).
   std::optional<gi::models::FormError> form_error;
-  if (traces.size() >= 3) {
+  if (traces.size() >= 3 && !a.no_form_error) {
     if (show_progress) std::cerr << "\rponcelet_fit: leave-one-out of the first form" << std::flush;
     form_error = gi::fitting::leave_one_out(traces, fits.front().family, options);
     if (show_progress) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
@@ -232,6 +233,9 @@ int main(int argc, char** argv) {
   app.add_option("--weight-v", o.weight_v, "scale of the v residuals, m/s (default: v0)");
   app.add_option("--force-points", o.force_points, "force route: time-averaged points per trace")
       ->capture_default_str();
+  app.add_flag("--no-form-error", a.no_form_error,
+               "skip the leave-one-out form error (done by default for 3 or more traces: the "
+               "first-ranked form refitted without each trace)");
   app.add_flag("-q,--quiet", a.quiet, "no progress or summary on stderr");
   app.add_flag("--list-forms", a.list_forms,
                "print the h and f forms (tab-separated: kind, form, stops, parameters, "
