@@ -49,7 +49,7 @@ def verdict_of(big, small):
     lines = []
     pr.large_h_departure(summary, {"D = 10 d_g": big[1], "D = 5 d_g": small[1]}, lines)
     rows = [v for v in pr.VERDICTS if v[0].startswith("the 1/3 law departs")]
-    return (rows[0][2] if rows else None), summary, lines
+    return (rows[0][3] if rows else None), summary, lines  # (paper, ours, criterion, verdict, kind)
 
 
 H10 = np.geomspace(0.07, 2.6, 7)   # the larger ball: clear of the floor only up to 2.6 m
