@@ -946,7 +946,7 @@ def holdout_table(out_dir, group, label, summary, lines):
         else:
             mean_t = f"{np.mean(dt):.1%}" if math.isfinite(np.mean(dt)) else "– (none halted)"
             cells = f"{np.mean(dd):.1%} | {np.max(dd):.1%} | {mean_t}"
-        lines.append(f"| {k} | {cells} | {'lowest BIC of the joint fit' if k == bic else ''} |")
+        lines.append(f"| {k} | {cells} | {'first-ranked in the joint fit' if k == bic else ''} |")
     with_sigma = any(r["depth_sigma"] for r in forms[best])
     lines += ["", f"The best out-of-sample form, {best}, speed by speed"
               + (" (σ: the fit's own uncertainty of the predicted depth, `predict_depth "
