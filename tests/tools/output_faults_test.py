@@ -15,32 +15,8 @@ import subprocess
 import sys
 import tempfile
 
+from fuzz_inputs import TINY_SCENE as SCENE  # the fuzz suite's 40-grain scene
 from script_checks import ROOT, check, finish
-
-SCENE = """\
-[materials.glass]
-density = 1520.0
-youngs_modulus = 6.47e10
-poisson_ratio = 0.3
-friction = 0.45
-restitution = 0.5
-[container]
-size = [0.012, 0.012]
-[bed]
-diameter_min = 2.0e-3
-diameter_max = 2.4e-3
-grains = 40
-softening = 100.0
-settle_time_max = 0.3
-[projectile]
-diameter = 0.005
-speeds = [1.0]
-[run]
-t_max = 5e-4
-[output]
-trace_interval = 1e-5
-force_window = 2e-5
-"""
 
 
 def mount_tmpfs(where, options):
@@ -113,7 +89,8 @@ def main():
             expect_clean_error("poncelet_fit --plot", p, "poncelet_fit", ["figures"], mnt)
             # dem_run: the bed alone, and the bed with an impact.
             for extra in (["--prepare-only"], []):
-                p = run([tool("dem_run"), scene, "-q", "-j", "1", "-o", out] + extra, work)
+                p = run([tool("dem_run"), scene, "-q", "-j", "1", "-o", out, "--set",
+                         "run.t_max=5e-4"] + extra, work)
                 expect_clean_error(f"dem_run -o {' '.join(extra)}", p, "dem_run",
                                    ["bed.h5", out], mnt)
         finally:
