@@ -46,8 +46,14 @@ std::string label_of(double x) {
 }  // namespace
 
 void write_svg(const std::string& path, const Plot& plot, int width, int height) {
+  // The axes span the data (the marker series) when there are any, so that a model that runs
+  // off (a spike, a model that never stops) is cut at the frame instead of flattening the data;
+  // without data, every series.
+  bool data = false;
+  for (const auto& s : plot.series) data = data || s.markers;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  for (const auto& s : plot.series)
+  for (const auto& s : plot.series) {
+    if (data && !s.markers) continue;
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       x0 = std::min(x0, s.x[i]);
@@ -55,13 +61,20 @@ void write_svg(const std::string& path, const Plot& plot, int width, int height)
       y0 = std::min(y0, s.y[i]);
       y1 = std::max(y1, s.y[i]);
     }
+  }
   if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (!(x1 > x0)) x1 = x0 + 1.0;
   if (!(y1 > y0)) y1 = y0 + 1.0;
-  const double pad = 0.04 * (y1 - y0);
+  const double pad = 0.06 * (y1 - y0);
   y0 -= pad;
   y1 += pad;
-  const double left = 80, right = 20, top = 40, bottom = 60;
+  // The legend has a margin of its own on the right, as wide as its longest label (about 7 px a
+  // character at 12 px), so that it never lies on the curves.
+  std::size_t longest = 0;
+  for (const auto& s : plot.series) longest = std::max(longest, s.label.size());
+  const double legend = plot.series.empty() ? 0.0 : 34.0 + 7.0 * double(longest);
+  width += static_cast<int>(legend);
+  const double left = 80, right = 20 + legend, top = 40, bottom = 60;
   const double pw = width - left - right, ph = height - top - bottom;
   auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
   auto Y = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
@@ -119,8 +132,8 @@ void write_svg(const std::string& path, const Plot& plot, int width, int height)
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const double ly = top + 14 + 16 * double(k);
     const char* colour = palette[k % (sizeof(palette) / sizeof(*palette))];
-    o << "<rect x=\"" << left + pw - 190 << "\" y=\"" << ly - 9
-      << "\" width=\"12\" height=\"4\" fill=\"" << colour << "\"/><text x=\"" << left + pw - 172
+    o << "<rect x=\"" << left + pw + 14 << "\" y=\"" << ly - 6
+      << "\" width=\"12\" height=\"4\" fill=\"" << colour << "\"/><text x=\"" << left + pw + 32
       << "\" y=\"" << ly << "\">" << escape(plot.series[k].label) << "</text>\n";
   }
   o << "</svg>\n";

@@ -19,8 +19,10 @@ struct Plot {
   std::vector<PlotSeries> series;
 };
 
-// Writes the plot atomically; non-finite points are skipped. Throws InputError when the file
-// cannot be written.
+// Writes the plot atomically; non-finite points are skipped, markers thinned to about 400 per
+// series. The axes span the marker series (the data) when there are any, the lines clipped to
+// them; the legend stands in a margin right of the frame, which widens the figure beyond
+// `width`. Throws InputError when the file cannot be written.
 void write_svg(const std::string& path, const Plot& plot, int width = 720, int height = 480);
 
 }  // namespace gi::io

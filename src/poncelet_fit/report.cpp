@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -270,7 +271,14 @@ std::vector<std::string> write_plots(const std::string& directory,
         }
       fv.series.push_back(moving);
     }
-    const std::string stem = traces.size() == 1 ? "fit" : fmt::format("fit-{}", k + 1);
+    // Named by speed (fit-v2p5-z-t.svg; "p" for the point), and by the trace's place as well
+    // when two traces share a speed.
+    std::string speed = fmt::format("{:g}", t.v0);
+    std::replace(speed.begin(), speed.end(), '.', 'p');
+    std::size_t same = 0;
+    for (const auto& other : traces) same += other.v0 == t.v0;
+    const std::string stem =
+        "fit-v" + speed + (same > 1 ? fmt::format("-{}", k + 1) : std::string());
     for (auto [plot, name] : {std::pair{&zt, "z-t"}, std::pair{&vt, "v-t"}, std::pair{&vz, "v-z"},
                               std::pair{&fv, "F-v"}}) {
       const std::string path =

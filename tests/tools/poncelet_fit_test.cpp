@@ -54,8 +54,8 @@ TEST_F(PonceletFit, FitsHdf5AndCsvTracesAndPredictDepthReadsTheResult) {
   EXPECT_NEAR(h["h1"].get<double>(), 1.6, 0.016);
   EXPECT_NEAR(h["z_s"].get<double>(), 0.012, 1.2e-4);
   EXPECT_NEAR(doc["model"]["f"]["k"].get<double>(), 60.0, 0.6);
-  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-1-z-t.svg"));
-  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-2-F-v.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-v2-z-t.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "figures" / "fit-v4-F-v.svg"));
 
   // The file is a model file: predict_depth reads it unchanged and agrees with the truth.
   const auto p = run_tool(quoted(predict_tool) + " " + quoted(model) + " --v0 3");
