@@ -371,6 +371,10 @@ int run(const Arguments& a) {
 
   const auto [side_by_side, per_impact] =
       impact_layout(bed.grains.size() + 1, scene, speeds.size(), threads);
+  if (!a.quiet && speeds.size() > 1)
+    std::cerr << fmt::format(
+        "dem_run: {} impact(s) side by side, {} thread(s) each{}\n", side_by_side, per_impact,
+        side_by_side > 1 ? " (one per core: faster than threads inside one impact)" : "");
   std::mutex io_mutex;  // HDF5 (serial build) and the terminal are used by one impact at a time
   std::atomic<int> done{0};
   auto text = [](double v0, const ImpactProgress& p) {
