@@ -314,13 +314,30 @@ Scene parse_scene(const std::string& text, const std::string& source,
     sc.text = out.str();
   }
   Reader top(root, "", source);
+  // Every violation of the file at once, one line each (like Ceres' Options::IsValid): each
+  // section is read on its own, and its first bad key is one line. Sections that later ones
+  // depend on (the materials, the container) end the reading when they fail, so that no line
+  // follows from another.
+  std::vector<std::string> problems;
+  auto section = [&](auto&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      problems.emplace_back(e.what());
+    }
+  };
+  auto stop_if_any = [&] {
+    if (!problems.empty()) throw InputError::all(problems);
+  };
 
-  if (const toml::table* t = top.subtable("scene")) {
-    Reader r(*t, "scene", source);
-    sc.name = r.string("name", "");
-    sc.seed = static_cast<unsigned long>(r.integer("seed", 1, 0, std::int64_t{1} << 62));
-    r.finish("name, seed");
-  }
+  section([&] {
+    if (const toml::table* t = top.subtable("scene")) {
+      Reader r(*t, "scene", source);
+      sc.name = r.string("name", "");
+      sc.seed = static_cast<unsigned long>(r.integer("seed", 1, 0, std::int64_t{1} << 62));
+      r.finish("name, seed");
+    }
+  });
 
   // Materials: [materials.<name>] tables.
   std::vector<std::string> names;
@@ -328,24 +345,32 @@ Scene parse_scene(const std::string& text, const std::string& source,
   if (!mats || mats->empty())
     throw InputError(source, "materials", "",
                      "missing; expected at least one [materials.<name>] table");
-  for (auto&& [k, v] : *mats) {
-    const std::string name(k.str());
-    const std::string key = "materials." + name;
-    if (!v.is_table()) throw InputError(source, key, show(v), "expected a table [" + key + "]");
-    Reader r(*v.as_table(), key, source);
-    dem::Material m;
-    m.name = name;
-    m.density = r.number("density");
-    m.youngs_modulus = r.number("youngs_modulus");
-    m.poisson_ratio = r.number("poisson_ratio");
-    m.friction = r.number("friction");
-    m.restitution = r.number("restitution");
-    for (const auto& p : dem::material_problems(m))
-      fail(source, key + "." + p.key, p.value, p.expected);
-    r.finish("density, youngs_modulus, poisson_ratio, friction, restitution");
-    sc.materials.push_back(m);
-    names.push_back(name);
-  }
+  for (auto&& [k, v] : *mats)
+    section([&] {
+      const std::string name(k.str());
+      const std::string key = "materials." + name;
+      if (!v.is_table()) throw InputError(source, key, show(v), "expected a table [" + key + "]");
+      Reader r(*v.as_table(), key, source);
+      dem::Material m;
+      m.name = name;
+      m.density = r.number("density");
+      m.youngs_modulus = r.number("youngs_modulus");
+      m.poisson_ratio = r.number("poisson_ratio");
+      m.friction = r.number("friction");
+      m.restitution = r.number("restitution");
+      r.finish("density, youngs_modulus, poisson_ratio, friction, restitution");
+      const auto bad = dem::material_problems(m);
+      for (const auto& p : bad) {
+        std::ostringstream value;
+        value << p.value;
+        problems.emplace_back(
+            InputError(source, key + "." + p.key, value.str(), p.expected).what());
+      }
+      if (!bad.empty()) return;
+      sc.materials.push_back(m);
+      names.push_back(name);
+    });
+  const bool materials_ok = problems.empty();
   std::string all_names;
   for (const auto& n : names) all_names += (all_names.empty() ? "" : ", ") + n;
   auto material = [&](const std::string& key, const std::string& value) {
@@ -356,225 +381,247 @@ Scene parse_scene(const std::string& text, const std::string& source,
     return static_cast<int>(it - names.begin());
   };
 
-  if (const toml::table* t = top.subtable("run")) {
-    Reader r(*t, "run", source);
-    if (r.has("dt")) {
-      const toml::node& n = r.node("dt");
-      const std::string word = n.is_string() ? *n.value<std::string>() : "";
-      if (word == "auto" || word == "adaptive") {
-        sc.run.dt = 0.0;
-        sc.run.adaptive_dt = word == "adaptive";
-      } else if (n.is_string()) {
-        throw InputError(source, "run.dt", "\"" + word + "\"",
-                         "expected \"auto\", \"adaptive\" or a positive time step (s)");
-      } else {
-        sc.run.dt = r.number("dt");
-        sc.run.adaptive_dt = false;
-        if (!(sc.run.dt >= 1e-11))  // shorter than the contact of two micron grains
-          fail(source, "run.dt", sc.run.dt,
-               "expected \"auto\", \"adaptive\" or a time step >= 1e-11 s");
+  section([&] {
+    if (const toml::table* t = top.subtable("run")) {
+      Reader r(*t, "run", source);
+      if (r.has("dt")) {
+        const toml::node& n = r.node("dt");
+        const std::string word = n.is_string() ? *n.value<std::string>() : "";
+        if (word == "auto" || word == "adaptive") {
+          sc.run.dt = 0.0;
+          sc.run.adaptive_dt = word == "adaptive";
+        } else if (n.is_string()) {
+          throw InputError(source, "run.dt", "\"" + word + "\"",
+                           "expected \"auto\", \"adaptive\" or a positive time step (s)");
+        } else {
+          sc.run.dt = r.number("dt");
+          sc.run.adaptive_dt = false;
+          if (!(sc.run.dt >= 1e-11))  // shorter than the contact of two micron grains
+            fail(source, "run.dt", sc.run.dt,
+                 "expected \"auto\", \"adaptive\" or a time step >= 1e-11 s");
+        }
+      }
+      sc.run.steps_per_contact =
+          r.bounded("steps_per_contact", sc.run.steps_per_contact, 10.0, 1e5, "steps");
+      if (sc.run.steps_per_contact < 10.0)
+        fail(source, "run.steps_per_contact", sc.run.steps_per_contact,
+             "expected at least 10 steps per contact");
+      sc.run.t_max = r.bounded("t_max", sc.run.t_max, 1e-9, kLongestRun, "s");
+      sc.run.stop_ratio = r.positive("stop_ratio", "of v0", sc.run.stop_ratio);
+      if (sc.run.stop_ratio >= 1.0)
+        fail(source, "run.stop_ratio", sc.run.stop_ratio, "expected a fraction of v0 in (0, 1)");
+      sc.run.hold = r.bounded("hold", sc.run.hold, 0.0, kLongestRun, "s");
+      sc.run.after_halt = r.bounded("after_halt", sc.run.after_halt, 0.0, kLongestRun, "s");
+      if (!(sc.run.after_halt == 0.0 || sc.run.after_halt >= sc.run.hold)) {
+        std::ostringstream hold;
+        hold << sc.run.hold;
+        fail(source, "run.after_halt", sc.run.after_halt,
+             "expected 0 (off) or a time of at least run.hold (" + hold.str() +
+                 " s), so that a halted ball can still come to rest");
+      }
+      sc.run.threads = static_cast<int>(r.integer("threads", 0, 0, 4096));
+      sc.run.min_particles_per_thread =
+          static_cast<int>(r.integer("min_particles_per_thread", 2000, 1, 1000000000));
+      const std::string cap = r.string("coulomb_truncation", "spring");
+      if (cap != "spring" && cap != "spring+damping")
+        throw InputError(source, "run.coulomb_truncation", cap,
+                         "expected \"spring\" (the spring alone holds mu F_n when sliding) or "
+                         "\"spring+damping\" (LAMMPS's rule, for comparisons)");
+      sc.run.damping_in_spring = cap == "spring+damping";
+      sc.run.max_overlap = r.number("max_overlap", sc.run.max_overlap);
+      if (!(sc.run.max_overlap >= 1e-3 && sc.run.max_overlap <= 0.5))
+        fail(source, "run.max_overlap", sc.run.max_overlap,
+             "expected a fraction of the smaller radius in [1e-3, 0.5] (Hertz's law assumes small "
+             "overlaps)");
+      sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
+      r.finish(
+          "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, "
+          "min_particles_per_thread, "
+          "coulomb_truncation, max_overlap, restore_springs");
+    }
+  });
+  section([&] {
+    {
+      // Off by default for impacts: on s1 it moved t_stop by 41% (docs/benchmarks.md); bed
+      // deposition sleeps unless bed.sleep = false.
+      sc.sleep.enabled = false;
+      if (const toml::table* t = top.subtable("sleep")) {
+        Reader r(*t, "sleep", source);
+        sc.sleep.enabled = r.boolean("enabled", false);
+        sc.sleep.speed = r.positive("speed", "m/s", sc.sleep.speed);
+        sc.sleep.force_ratio = r.positive("force_ratio", "of the weight", sc.sleep.force_ratio);
+        sc.sleep.quiet_steps =
+            static_cast<int>(r.integer("quiet_steps", sc.sleep.quiet_steps, 1, 1000000000));
+        sc.sleep.wake_on_force = r.boolean("wake_on_force", sc.sleep.wake_on_force);
+        r.finish("enabled, speed, force_ratio, quiet_steps, wake_on_force");
       }
     }
-    sc.run.steps_per_contact =
-        r.bounded("steps_per_contact", sc.run.steps_per_contact, 10.0, 1e5, "steps");
-    if (sc.run.steps_per_contact < 10.0)
-      fail(source, "run.steps_per_contact", sc.run.steps_per_contact,
-           "expected at least 10 steps per contact");
-    sc.run.t_max = r.bounded("t_max", sc.run.t_max, 1e-9, kLongestRun, "s");
-    sc.run.stop_ratio = r.positive("stop_ratio", "of v0", sc.run.stop_ratio);
-    if (sc.run.stop_ratio >= 1.0)
-      fail(source, "run.stop_ratio", sc.run.stop_ratio, "expected a fraction of v0 in (0, 1)");
-    sc.run.hold = r.bounded("hold", sc.run.hold, 0.0, kLongestRun, "s");
-    sc.run.after_halt = r.bounded("after_halt", sc.run.after_halt, 0.0, kLongestRun, "s");
-    if (!(sc.run.after_halt == 0.0 || sc.run.after_halt >= sc.run.hold)) {
-      std::ostringstream hold;
-      hold << sc.run.hold;
-      fail(source, "run.after_halt", sc.run.after_halt,
-           "expected 0 (off) or a time of at least run.hold (" + hold.str() +
-               " s), so that a halted ball can still come to rest");
+  });
+  section([&] {
+    if (const toml::table* t = top.subtable("output")) {
+      Reader r(*t, "output", source);
+      sc.output.directory = r.string("directory", sc.output.directory);
+      sc.output.trace_interval =
+          r.bounded("trace_interval", sc.output.trace_interval, 1e-12, kLongestRun, "s");
+      if (sc.output.trace_interval > sc.run.t_max)
+        fail(source, "output.trace_interval", sc.output.trace_interval,
+             "expected at most run.t_max = " + (std::ostringstream() << sc.run.t_max).str() +
+                 " s (a trace needs samples)");
+      sc.output.force_window =
+          r.bounded("force_window", sc.output.force_window, 1e-12, kLongestRun, "s");
+      if (r.has("snapshots")) {
+        sc.output.snapshots = r.numbers("snapshots", 0);
+        if (sc.output.snapshots.size() > 10000)
+          fail(source, "output.snapshots", double(sc.output.snapshots.size()),
+               "expected at most 10000 snapshot times");
+        for (double s : sc.output.snapshots)
+          if (!(s >= 0.0))
+            fail(source, "output.snapshots", s, "expected times >= 0 (s after first contact)");
+        std::sort(sc.output.snapshots.begin(), sc.output.snapshots.end());
+      }
+      sc.output.slab_width = r.bounded("slab_width", 0.0, 0.0, 1e3, "m");
+      r.finish("directory, trace_interval, force_window, snapshots, slab_width");
     }
-    sc.run.threads = static_cast<int>(r.integer("threads", 0, 0, 4096));
-    sc.run.min_particles_per_thread =
-        static_cast<int>(r.integer("min_particles_per_thread", 2000, 1, 1000000000));
-    const std::string cap = r.string("coulomb_truncation", "spring");
-    if (cap != "spring" && cap != "spring+damping")
-      throw InputError(source, "run.coulomb_truncation", cap,
-                       "expected \"spring\" (the spring alone holds mu F_n when sliding) or "
-                       "\"spring+damping\" (LAMMPS's rule, for comparisons)");
-    sc.run.damping_in_spring = cap == "spring+damping";
-    sc.run.max_overlap = r.number("max_overlap", sc.run.max_overlap);
-    if (!(sc.run.max_overlap >= 1e-3 && sc.run.max_overlap <= 0.5))
-      fail(source, "run.max_overlap", sc.run.max_overlap,
-           "expected a fraction of the smaller radius in [1e-3, 0.5] (Hertz's law assumes small "
-           "overlaps)");
-    sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
-    r.finish(
-        "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, "
-        "min_particles_per_thread, "
-        "coulomb_truncation, max_overlap, restore_springs");
-  }
-  {
-    // Off by default for impacts: on s1 it moved t_stop by 41% (docs/benchmarks.md); bed
-    // deposition sleeps unless bed.sleep = false.
-    sc.sleep.enabled = false;
-    if (const toml::table* t = top.subtable("sleep")) {
-      Reader r(*t, "sleep", source);
-      sc.sleep.enabled = r.boolean("enabled", false);
-      sc.sleep.speed = r.positive("speed", "m/s", sc.sleep.speed);
-      sc.sleep.force_ratio = r.positive("force_ratio", "of the weight", sc.sleep.force_ratio);
-      sc.sleep.quiet_steps =
-          static_cast<int>(r.integer("quiet_steps", sc.sleep.quiet_steps, 1, 1000000000));
-      sc.sleep.wake_on_force = r.boolean("wake_on_force", sc.sleep.wake_on_force);
-      r.finish("enabled, speed, force_ratio, quiet_steps, wake_on_force");
-    }
-  }
-  if (const toml::table* t = top.subtable("output")) {
-    Reader r(*t, "output", source);
-    sc.output.directory = r.string("directory", sc.output.directory);
-    sc.output.trace_interval =
-        r.bounded("trace_interval", sc.output.trace_interval, 1e-12, kLongestRun, "s");
-    if (sc.output.trace_interval > sc.run.t_max)
-      fail(source, "output.trace_interval", sc.output.trace_interval,
-           "expected at most run.t_max = " + (std::ostringstream() << sc.run.t_max).str() +
-               " s (a trace needs samples)");
-    sc.output.force_window =
-        r.bounded("force_window", sc.output.force_window, 1e-12, kLongestRun, "s");
-    if (r.has("snapshots")) {
-      sc.output.snapshots = r.numbers("snapshots", 0);
-      if (sc.output.snapshots.size() > 10000)
-        fail(source, "output.snapshots", double(sc.output.snapshots.size()),
-             "expected at most 10000 snapshot times");
-      for (double s : sc.output.snapshots)
-        if (!(s >= 0.0))
-          fail(source, "output.snapshots", s, "expected times >= 0 (s after first contact)");
-      std::sort(sc.output.snapshots.begin(), sc.output.snapshots.end());
-    }
-    sc.output.slab_width = r.bounded("slab_width", 0.0, 0.0, 1e3, "m");
-    r.finish("directory, trace_interval, force_window, snapshots, slab_width");
-  }
+  });
 
+  if (!materials_ok) stop_if_any();  // the sections below name materials
   // Explicit particles ([[particles]]) or a bed with a projectile.
-  if (top.has("particles")) {
-    const toml::node& n = top.node("particles");
-    const toml::array* arr = n.as_array();
-    if (!arr || !arr->is_array_of_tables() || arr->empty())
-      throw InputError(source, "particles", show(n), "expected one or more [[particles]] tables");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      const std::string key = "particles[" + std::to_string(i) + "]";
-      Reader r(*arr->get(i)->as_table(), key, source);
-      ExplicitParticle p;
-      auto vec = [&](const std::string& k, bool required) {
-        if (!required && !r.has(k)) return dem::Vec3{};
-        const auto v = r.numbers(k, 3);
-        return dem::Vec3{v[0], v[1], v[2]};
-      };
-      p.spec.position = vec("position", true);
-      p.spec.velocity = vec("velocity", false);
-      p.spec.spin = vec("spin", false);
-      p.spec.radius = r.positive("radius", "m");
-      p.spec.material = material(key + ".material", r.string("material", names.front()));
-      p.track = r.boolean("track", false);
-      r.finish("position, velocity, spin, radius, material, track");
-      sc.particles.push_back(p);
-    }
-  }
-  if (const toml::table* t = top.subtable("container")) {
-    Reader r(*t, "container", source);
-    const auto size = r.numbers("size", 2);
-    sc.box_x = size[0], sc.box_y = size[1];
-    if (!(sc.box_x > 0.0 && sc.box_y > 0.0 && sc.box_x <= 1e3 && sc.box_y <= 1e3))
-      throw InputError(source, "container.size", show(r.node("size")),
-                       "expected two lengths [x, y] in (0, 1e3] m");
-    sc.container_material = material("container.material", r.string("material", names.front()));
-    r.finish("size, material");
-  } else if (!sc.explicit_particles()) {
-    throw InputError(source, "container", "",
-                     "missing; expected [container] with size = [x, y] (m)");
-  }
-
-  if (!sc.explicit_particles()) {
-    const toml::table* bt = top.subtable("bed");
-    if (!bt) throw InputError(source, "bed", "", "missing; expected a [bed] table");
-    Reader r(*bt, "bed", source);
-    BedSpec& b = sc.bed;
-    b.material = r.string("material", names.front());
-    sc.bed_material = material("bed.material", b.material);
-    b.file = r.string("file", "");
-    b.diameter_min = r.bounded("diameter_min", 0.0, 1e-6, 1e3, "m");
-    b.diameter_max = r.bounded("diameter_max", 0.0, 1e-6, 1e3, "m");
-    if (b.file.empty()) {
-      if (!r.has("diameter_min"))
-        throw InputError(source, "bed.diameter_min", "",
-                         "missing; expected the smallest grain diameter (m)");
-      if (!r.has("diameter_max"))
-        throw InputError(source, "bed.diameter_max", "",
-                         "missing; expected the largest grain diameter (m)");
-      if (b.diameter_max < b.diameter_min)
-        fail(source, "bed.diameter_max", b.diameter_max, "expected >= bed.diameter_min");
-      const bool has_grains = r.has("grains"), has_height = r.has("height");
-      if (has_grains == has_height)
-        throw InputError(source, "bed", "",
-                         "expected exactly one of grains (a count) or height (m)");
-      if (has_grains) b.grains = r.integer("grains", 0, 1, kMostGrains);
-      if (has_height) b.height = r.bounded("height", 0.0, 1e-6, 1e3, "m");
-      if (b.diameter_max >= std::min(sc.box_x, sc.box_y))
-        fail(source, "bed.diameter_max", b.diameter_max,
-             "expected grains smaller than the container");
-      if (has_height) {  // the count a bed of that height holds, bounded like `grains`
-        const double d = 0.5 * (b.diameter_min + b.diameter_max);
-        const double count =
-            0.58 * sc.box_x * sc.box_y * b.height / (std::numbers::pi / 6 * d * d * d);
-        if (!(count <= double(kMostGrains)))
-          fail(source, "bed.height", b.height,
-               "expected a bed of at most 1e8 grains (this height holds about " +
-                   (std::ostringstream() << count).str() + ")");
+  section([&] {
+    if (top.has("particles")) {
+      const toml::node& n = top.node("particles");
+      const toml::array* arr = n.as_array();
+      if (!arr || !arr->is_array_of_tables() || arr->empty())
+        throw InputError(source, "particles", show(n), "expected one or more [[particles]] tables");
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const std::string key = "particles[" + std::to_string(i) + "]";
+        Reader r(*arr->get(i)->as_table(), key, source);
+        ExplicitParticle p;
+        auto vec = [&](const std::string& k, bool required) {
+          if (!required && !r.has(k)) return dem::Vec3{};
+          const auto v = r.numbers(k, 3);
+          return dem::Vec3{v[0], v[1], v[2]};
+        };
+        p.spec.position = vec("position", true);
+        p.spec.velocity = vec("velocity", false);
+        p.spec.spin = vec("spin", false);
+        p.spec.radius = r.positive("radius", "m");
+        p.spec.material = material(key + ".material", r.string("material", names.front()));
+        p.track = r.boolean("track", false);
+        r.finish("position, velocity, spin, radius, material, track");
+        sc.particles.push_back(p);
       }
     }
-    b.settle_time_max = r.bounded("settle_time_max", b.settle_time_max, 1e-9, kLongestRun, "s");
-    b.rest_energy = r.bounded("rest_energy", b.rest_energy, 1e-12, 1e3, "of m g d per grain");
-    b.softening =
-        r.bounded("softening", b.softening, 1.0, 1e6, "(E is divided by it during deposition)");
-    b.restitution = r.number("restitution", b.restitution);
-    if (r.has("restitution") && !(b.restitution > 0.0 && b.restitution <= 1.0))
-      fail(source, "bed.restitution", b.restitution,
-           "expected a restitution coefficient in (0, 1] for the deposition");
-    b.steps_per_contact = r.bounded("steps_per_contact", b.steps_per_contact, 10.0, 1e5,
-                                    "time steps per contact (at least 10: the stability limit)");
-    // Drag rates: above 1e4 1/s the drag would act faster than the grains' own collisions.
-    b.relax_damping = r.bounded("relax_damping", b.relax_damping, 0.0, 1e4, "1/s");
-    b.stiffening_damping = r.bounded("stiffening_damping", 10.0 * b.relax_damping, 0.0, 1e5, "1/s");
-    b.sleep = r.boolean("sleep", b.sleep);
-    r.finish(
-        "material, file, diameter_min, diameter_max, grains, height, settle_time_max, rest_energy, "
-        "softening, restitution, steps_per_contact, relax_damping, stiffening_damping, sleep");
+  });
+  const std::size_t before_container = problems.size();
+  section([&] {
+    if (const toml::table* t = top.subtable("container")) {
+      Reader r(*t, "container", source);
+      const auto size = r.numbers("size", 2);
+      sc.box_x = size[0], sc.box_y = size[1];
+      if (!(sc.box_x > 0.0 && sc.box_y > 0.0 && sc.box_x <= 1e3 && sc.box_y <= 1e3))
+        throw InputError(source, "container.size", show(r.node("size")),
+                         "expected two lengths [x, y] in (0, 1e3] m");
+      sc.container_material = material("container.material", r.string("material", names.front()));
+      r.finish("size, material");
+    } else if (!sc.explicit_particles()) {
+      throw InputError(source, "container", "",
+                       "missing; expected [container] with size = [x, y] (m)");
+    }
+  });
+  if (problems.size() > before_container)
+    stop_if_any();  // the bed and the projectile are checked against the container
 
-    const toml::table* pt = top.subtable("projectile");
-    if (!pt) throw InputError(source, "projectile", "", "missing; expected a [projectile] table");
-    Reader p(*pt, "projectile", source);
-    if (!p.has("diameter"))
-      throw InputError(source, "projectile.diameter", "", "missing; expected a diameter (m)");
-    sc.projectile.diameter = p.bounded("diameter", 0.0, 1e-6, 1e3, "m");
-    if (sc.projectile.diameter >= std::min(sc.box_x, sc.box_y))
-      fail(source, "projectile.diameter", sc.projectile.diameter,
-           "expected a projectile narrower than the container (" +
-               std::to_string(std::min(sc.box_x, sc.box_y)) + " m)");
-    sc.projectile.material = p.string("material", names.front());
-    sc.projectile_material = material("projectile.material", sc.projectile.material);
-    sc.projectile.speeds = p.numbers("speeds", 0);
-    if (sc.projectile.speeds.empty())
-      throw InputError(source, "projectile.speeds", "[]",
-                       "expected one or more impact speeds (m/s)");
-    for (double v : sc.projectile.speeds)
-      if (!(v > 0.0 && v <= kFastestImpact))
-        fail(source, "projectile.speeds", v, "expected impact speeds in (0, 1e3] m/s");
-    p.finish("diameter, material, speeds");
-  } else {
-    if (root.contains("bed") || root.contains("projectile"))
-      throw InputError(
-          source, "particles", "",
-          "a scene lists explicit [[particles]] or a [bed] with a [projectile], not both");
-  }
-  top.finish(kTop);
+  section([&] {
+    if (!sc.explicit_particles()) {
+      const toml::table* bt = top.subtable("bed");
+      if (!bt) throw InputError(source, "bed", "", "missing; expected a [bed] table");
+      Reader r(*bt, "bed", source);
+      BedSpec& b = sc.bed;
+      b.material = r.string("material", names.front());
+      sc.bed_material = material("bed.material", b.material);
+      b.file = r.string("file", "");
+      b.diameter_min = r.bounded("diameter_min", 0.0, 1e-6, 1e3, "m");
+      b.diameter_max = r.bounded("diameter_max", 0.0, 1e-6, 1e3, "m");
+      if (b.file.empty()) {
+        if (!r.has("diameter_min"))
+          throw InputError(source, "bed.diameter_min", "",
+                           "missing; expected the smallest grain diameter (m)");
+        if (!r.has("diameter_max"))
+          throw InputError(source, "bed.diameter_max", "",
+                           "missing; expected the largest grain diameter (m)");
+        if (b.diameter_max < b.diameter_min)
+          fail(source, "bed.diameter_max", b.diameter_max, "expected >= bed.diameter_min");
+        const bool has_grains = r.has("grains"), has_height = r.has("height");
+        if (has_grains == has_height)
+          throw InputError(source, "bed", "",
+                           "expected exactly one of grains (a count) or height (m)");
+        if (has_grains) b.grains = r.integer("grains", 0, 1, kMostGrains);
+        if (has_height) b.height = r.bounded("height", 0.0, 1e-6, 1e3, "m");
+        if (b.diameter_max >= std::min(sc.box_x, sc.box_y))
+          fail(source, "bed.diameter_max", b.diameter_max,
+               "expected grains smaller than the container");
+        if (has_height) {  // the count a bed of that height holds, bounded like `grains`
+          const double d = 0.5 * (b.diameter_min + b.diameter_max);
+          const double count =
+              0.58 * sc.box_x * sc.box_y * b.height / (std::numbers::pi / 6 * d * d * d);
+          if (!(count <= double(kMostGrains)))
+            fail(source, "bed.height", b.height,
+                 "expected a bed of at most 1e8 grains (this height holds about " +
+                     (std::ostringstream() << count).str() + ")");
+        }
+      }
+      b.settle_time_max = r.bounded("settle_time_max", b.settle_time_max, 1e-9, kLongestRun, "s");
+      b.rest_energy = r.bounded("rest_energy", b.rest_energy, 1e-12, 1e3, "of m g d per grain");
+      b.softening =
+          r.bounded("softening", b.softening, 1.0, 1e6, "(E is divided by it during deposition)");
+      b.restitution = r.number("restitution", b.restitution);
+      if (r.has("restitution") && !(b.restitution > 0.0 && b.restitution <= 1.0))
+        fail(source, "bed.restitution", b.restitution,
+             "expected a restitution coefficient in (0, 1] for the deposition");
+      b.steps_per_contact = r.bounded("steps_per_contact", b.steps_per_contact, 10.0, 1e5,
+                                      "time steps per contact (at least 10: the stability limit)");
+      // Drag rates: above 1e4 1/s the drag would act faster than the grains' own collisions.
+      b.relax_damping = r.bounded("relax_damping", b.relax_damping, 0.0, 1e4, "1/s");
+      b.stiffening_damping =
+          r.bounded("stiffening_damping", 10.0 * b.relax_damping, 0.0, 1e5, "1/s");
+      b.sleep = r.boolean("sleep", b.sleep);
+      r.finish(
+          "material, file, diameter_min, diameter_max, grains, height, settle_time_max, "
+          "rest_energy, "
+          "softening, restitution, steps_per_contact, relax_damping, stiffening_damping, sleep");
+    }
+  });
+  section([&] {  // the projectile is read even when the bed is not, so that both are said
+    if (!sc.explicit_particles()) {
+      const toml::table* pt = top.subtable("projectile");
+      if (!pt) throw InputError(source, "projectile", "", "missing; expected a [projectile] table");
+      Reader p(*pt, "projectile", source);
+      if (!p.has("diameter"))
+        throw InputError(source, "projectile.diameter", "", "missing; expected a diameter (m)");
+      sc.projectile.diameter = p.bounded("diameter", 0.0, 1e-6, 1e3, "m");
+      if (sc.projectile.diameter >= std::min(sc.box_x, sc.box_y))
+        fail(source, "projectile.diameter", sc.projectile.diameter,
+             "expected a projectile narrower than the container (" +
+                 std::to_string(std::min(sc.box_x, sc.box_y)) + " m)");
+      sc.projectile.material = p.string("material", names.front());
+      sc.projectile_material = material("projectile.material", sc.projectile.material);
+      sc.projectile.speeds = p.numbers("speeds", 0);
+      if (sc.projectile.speeds.empty())
+        throw InputError(source, "projectile.speeds", "[]",
+                         "expected one or more impact speeds (m/s)");
+      for (double v : sc.projectile.speeds)
+        if (!(v > 0.0 && v <= kFastestImpact))
+          fail(source, "projectile.speeds", v, "expected impact speeds in (0, 1e3] m/s");
+      p.finish("diameter, material, speeds");
+    } else {
+      if (root.contains("bed") || root.contains("projectile"))
+        throw InputError(
+            source, "particles", "",
+            "a scene lists explicit [[particles]] or a [bed] with a [projectile], not both");
+    }
+  });
+  section([&] { top.finish(kTop); });
+  stop_if_any();
   if (sc.explicit_particles()) {
     std::vector<dem::ParticleSpec> specs;
     for (const auto& p : sc.particles) specs.push_back(p.spec);

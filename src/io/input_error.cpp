@@ -17,4 +17,10 @@ InputError::InputError(std::string_view source, std::string_view key, std::strin
                        std::string_view expected)
     : std::runtime_error(compose(source, key, value, expected)) {}
 
+InputError InputError::all(const std::vector<std::string>& lines) {
+  std::string joined;
+  for (const auto& line : lines) joined += (joined.empty() ? "" : "\n") + line;
+  return InputError(joined);
+}
+
 }  // namespace gi::io

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gi::io {
 
@@ -14,6 +15,9 @@ class InputError : public std::runtime_error {
   InputError(std::string_view source, std::string_view key, std::string_view value,
              std::string_view expected);
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  // Several violations of one input at once: what() holds them one per line, and a tool prints
+  // each line as an error of its own.
+  static InputError all(const std::vector<std::string>& lines);
 };
 
 }  // namespace gi::io

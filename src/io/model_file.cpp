@@ -92,42 +92,58 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
   const std::string path = wrapped ? "model." : "";
   reject_unknown_keys(m, {"mass", "g", "h", "f", "note"}, path, source);
 
+  // Every violation at once, one line each: the mass and g, the h form, the f form, then the
+  // ranges (PonceletModel::validate, the one check of them) of whatever was read.
+  std::vector<std::string> problems;
+  auto section = [&](auto&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      problems.emplace_back(e.what());
+    }
+  };
   models::PonceletModel model;
-  if (!m.contains("mass"))
-    throw InputError(source, path + "mass", "", "missing; the projectile mass in kg");
-  model.mass = read_number(m, "mass", path, source);
-  if (!(model.mass > 0.0))
-    throw InputError(source, path + "mass", shown(m.at("mass")), "must be > 0 (kg)");
-  if (m.contains("g")) {
-    model.gravity = read_number(m, "g", path, source);
-    if (model.gravity < 0.0)
-      throw InputError(source, path + "g", shown(m.at("g")), "must be >= 0 (m/s^2)");
-  }
-
-  const json& h = require_object(m, "h", path, source);
-  const std::string h_path = path + "h.";
-  const std::string h_form = read_form_name(h, h_path, models::velocity_drag_forms(), source);
-  model.h = models::make_velocity_drag(h_form);
-  if (h_form == "constant" && h.contains("d1")) {
-    // Katsuragi–Durian length d1 = m / h (m), an alternative to h.
-    if (h.contains("h"))
-      throw InputError(source, h_path + "d1", shown(h.at("d1")), "give either h or d1, not both");
-    reject_unknown_keys(h, {"form", "d1"}, h_path, source);
-    const double d1 = read_number(h, "d1", h_path, source);
-    if (!(d1 > 0.0)) throw InputError(source, h_path + "d1", shown(h.at("d1")), "must be > 0 (m)");
-    model.h->set_parameter("h", model.mass / d1);
-  } else {
-    read_parameters(*model.h, h, h_path, source);
-  }
-
-  const json& f = require_object(m, "f", path, source);
-  const std::string f_path = path + "f.";
-  const std::string f_form = read_form_name(f, f_path, models::depth_resistance_forms(), source);
-  model.f = models::make_depth_resistance(f_form);
-  read_parameters(*model.f, f, f_path, source);
-
-  const auto errors = model.validate();
-  if (!errors.empty()) throw InputError(source + ": " + errors.front());
+  section([&] {
+    if (!m.contains("mass"))
+      throw InputError(source, path + "mass", "", "missing; the projectile mass in kg");
+    model.mass = read_number(m, "mass", path, source);
+  });
+  section([&] {
+    if (m.contains("g")) model.gravity = read_number(m, "g", path, source);
+  });
+  section([&] {
+    const json& h = require_object(m, "h", path, source);
+    const std::string h_path = path + "h.";
+    const std::string h_form = read_form_name(h, h_path, models::velocity_drag_forms(), source);
+    model.h = models::make_velocity_drag(h_form);
+    if (h_form == "constant" && h.contains("d1")) {
+      // Katsuragi–Durian length d1 = m / h (m), an alternative to h.
+      if (h.contains("h"))
+        throw InputError(source, h_path + "d1", shown(h.at("d1")), "give either h or d1, not both");
+      reject_unknown_keys(h, {"form", "d1"}, h_path, source);
+      const double d1 = read_number(h, "d1", h_path, source);
+      if (!(d1 > 0.0))
+        throw InputError(source, h_path + "d1", shown(h.at("d1")), "must be > 0 (m)");
+      model.h->set_parameter("h", model.mass / d1);
+    } else {
+      read_parameters(*model.h, h, h_path, source);
+    }
+  });
+  section([&] {
+    const json& f = require_object(m, "f", path, source);
+    const std::string f_path = path + "f.";
+    const std::string f_form = read_form_name(f, f_path, models::depth_resistance_forms(), source);
+    model.f = models::make_depth_resistance(f_form);
+    read_parameters(*model.f, f, f_path, source);
+  });
+  if (problems.empty() || (model.h && model.f))
+    for (const auto& e : model.validate()) {
+      // validate() names the key without the wrapper ("mass = ..."), the file's path has it.
+      const std::string line = source + ": " + path + e;
+      if (std::find(problems.begin(), problems.end(), line) == problems.end())
+        problems.push_back(line);
+    }
+  if (!problems.empty()) throw InputError::all(problems);
   return model;
 }
 

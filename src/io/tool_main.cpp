@@ -88,12 +88,23 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+// Enough lines to read every violation of a hand-written input; a generated one that breaks
+// every row would otherwise flood the terminal.
+constexpr std::size_t kMostLines = 50;
+
 int run_tool(std::string_view tool, const std::function<int()>& body) {
   int status = 0;
   try {
     status = body();
   } catch (const InputError& e) {
-    std::cerr << fmt::format("{}: error: {}\n", tool, printable(e.what()));
+    // One line per violation (InputError::all), each made printable on its own.
+    const std::string_view what = e.what();
+    std::size_t lines = 0;
+    for (std::size_t start = 0; start <= what.size() && lines < kMostLines; ++lines) {
+      const std::size_t end = std::min(what.find('\n', start), what.size());
+      std::cerr << fmt::format("{}: error: {}\n", tool, printable(what.substr(start, end - start)));
+      start = end + 1;
+    }
     status = 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << fmt::format("{}: error: {}\n", tool, printable(e.what()));

@@ -57,16 +57,26 @@ void finish(fitting::Trace& trace, const std::string& path, const TraceReadOptio
                        "t >= 0 (t = 0 at first contact)");
     return;
   }
-  const auto& p = problems.front();
-  if (p.column == "mass")
-    throw InputError(path, "mass",
+  // Every problem check_trace found, one line each.
+  std::vector<std::string> lines;
+  for (const auto& p : problems) {
+    if (p.column == "mass")
+      lines.emplace_back(
+          InputError(path, "mass",
                      std::isfinite(p.value) && p.value != 0 ? number_text(p.value) : "",
                      (p.value == 0 ? "missing or not positive; " : "") + p.expected +
-                         " (give it in the file or with --mass)");
-  if (p.column == "v0" || p.column == "g")
-    throw InputError(path, p.column, number_text(p.value), p.expected);
-  if (p.row == 0) throw InputError(path, "column " + p.column, number_text(p.value), p.expected);
-  throw InputError(path, where(p.row) + " " + p.column, number_text(p.value), p.expected);
+                         " (give it in the file or with --mass)")
+              .what());
+    else if (p.column == "v0" || p.column == "g")
+      lines.emplace_back(InputError(path, p.column, number_text(p.value), p.expected).what());
+    else if (p.row == 0)
+      lines.emplace_back(
+          InputError(path, "column " + p.column, number_text(p.value), p.expected).what());
+    else
+      lines.emplace_back(
+          InputError(path, where(p.row) + " " + p.column, number_text(p.value), p.expected).what());
+  }
+  throw InputError::all(lines);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // one line naming the file, the key, the value and what is expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 
 #include "src/dem_run/bed.hpp"
@@ -117,6 +119,27 @@ TEST(Scene, RejectsEachKindOfBadInput) {
     EXPECT_NE(what.find("scene.toml"), std::string::npos) << c.overrides[0] << ": " << what;
     EXPECT_NE(what.find(c.must_contain), std::string::npos) << c.overrides[0] << ": " << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+  }
+  // Several violations in one file: each its own line, none that follows from another.
+  {
+    const std::string what =
+        rejection(kBase, {"materials.glass.friction=-0.1", "materials.glass.restitution=1.5",
+                          "run.t_max=-1", "bed.sleep=\"no\"", "projectile.speeds=[-2.0]"});
+    std::vector<std::string> lines;
+    for (std::size_t start = 0; start <= what.size();) {
+      const std::size_t end = std::min(what.find('\n', start), what.size());
+      lines.push_back(what.substr(start, end - start));
+      start = end + 1;
+    }
+    ASSERT_EQ(lines.size(), 3u) << what;  // the materials end the reading: the rest name them
+    EXPECT_NE(lines[0].find("materials.glass.friction = -0.1"), std::string::npos) << what;
+    EXPECT_NE(lines[1].find("materials.glass.restitution = 1.5"), std::string::npos) << what;
+    EXPECT_NE(lines[2].find("run.t_max = -1"), std::string::npos) << what;
+    const std::string later = rejection(
+        kBase, {"run.t_max=-1", "bed.sleep=\"no\"", "projectile.speeds=[-2.0]", "frobnicate=1"});
+    for (const char* key : {"run.t_max", "bed.sleep", "projectile.speeds", "frobnicate"})
+      EXPECT_NE(later.find(key), std::string::npos) << key << ": " << later;
+    EXPECT_EQ(std::count(later.begin(), later.end(), '\n'), 3) << later;
   }
   EXPECT_NE(rejection("[materials.glass]\ndensity = ").find("line"),
             std::string::npos);                                   // TOML syntax

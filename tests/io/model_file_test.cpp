@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "src/io/input_error.hpp"
@@ -121,6 +123,21 @@ TEST(ModelFile, FormErrorIsReadAndEachBadEntryNamed) {
   bad("t_stop_relative", "big", "form_error.t_stop_relative = \"big\": expected a number");
   bad("traces", 2, "form_error.traces = 2: expected the number of left-out traces");
   bad("sigma", 1, "form_error.sigma = 1: unknown key");
+}
+
+TEST(ModelFile, EveryViolationIsItsOwnLine) {
+  try {
+    parse_model(json::parse(R"({"model": {"mass": -1, "g": 1e9, "h": {"form": "constant", "h": -3},
+                                          "f": {"form": "linear", "k": "x"}}})"),
+                "m.json");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 3) << what;
+    for (const char* key : {"m.json: model.mass = -1", "m.json: model.g = 1000000000",
+                            "m.json: model.h.h = -3", "m.json: model.f.k = \"x\""})
+      EXPECT_NE(what.find(key), std::string::npos) << key << " in " << what;
+  }
 }
 
 }  // namespace
