@@ -14,7 +14,8 @@
 // the time t(z) = ∫ dz / sqrt(u) is integrated by adaptive Gauss–Kronrod after the
 // substitution z = z_b + L σ²(3 - 2σ), which removes the 1/sqrt singularities at a stop or at
 // a start from rest. Regions are never integrated across. f's weighted integral has a closed
-// form for the none, linear and quadratic forms and is integrated numerically otherwise.
+// form for every registered form (the exponential's through erf/erfc, with series where that
+// form cancels; docs/architecture.md); a new form without one falls back to quadrature.
 //
 // Assumes f non-decreasing in z (every registered form is): then u rises then falls in each
 // region, and a region whose ends have u > 0 holds no root.
