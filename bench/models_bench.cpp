@@ -197,9 +197,8 @@ int main(int argc, char** argv) {
     }
   }
 
-  // A new model at every query (the worst case, as in a fit to one trace): the exponential f's
-  // lambda moves by one ulp per query, so the solver's memo of a passed region (PassMemo) never
-  // hits.
+  // A new model at every query (as in a fit to one trace): the exponential f's lambda moves by
+  // one ulp per query.
   fmt::print(
       "\n## Exact path, a new model at every query (lambda + 1 ulp each): µs / query, min "
       "and median of {}\n\n",

@@ -21,7 +21,7 @@ namespace gi::models {
 
 // Which end of [z0, z1] a caller holds fixed over a run of integrate_decayed calls (the
 // depth-space solver: the region's start going forward, the stop going back). A form may then
-// arrange its closed form so that what depends on that end alone repeats, and memoize it; the
+// arrange its closed form around that end (the exponential form factors e^{-aL} out of it); the
 // value stays a pure function of the arguments, the hint included.
 enum class FixedEnd { none, lower, upper };
 

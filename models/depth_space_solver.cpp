@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <typeindex>
 
 #include "models/exponential_moments.hpp"
 #include "models/quadrature.hpp"
@@ -40,33 +38,6 @@ struct DecayTerms {
   std::array<double, kMaxBatch> integral;
 };
 
-// A region the projectile passes through without stopping is integrated over the same interval
-// at every query of one model (with two-regime h, [0, z_s] for every impact deeper than z_s):
-// the quadrature asks for the same depths, whose forward DecayTerms do not depend on v0. A few
-// thread_local entries keyed by every bit they depend on (the form's type and parameters, a, the
-// region's start, the depths, compared as bytes) keep them; a hit gives the very bits the
-// computation would, so results do not depend on the order of queries, and a changed parameter
-// (the fitter's next model) simply misses. Regions that end at a stop, whose depths change with
-// v0, never look here.
-constexpr std::size_t kMemoParams = 6;  // forms with more parameters are not memoized
-struct PassMemo {
-  std::type_index form = typeid(void);
-  std::size_t n_params = 0, n = 0;
-  std::array<double, kMemoParams> params{};
-  double a = 0.0, begin = 0.0;
-  std::array<double, kMaxBatch> z{};
-  DecayTerms terms;
-  unsigned long used = 0;  // when last found or kept: the least recent is replaced
-};
-constexpr std::size_t kPassMemos = 4;
-thread_local std::array<PassMemo, kPassMemos> pass_memo;
-thread_local unsigned long pass_memo_clock = 0;
-
-template <class T>
-bool same_bits(const T* x, const T* y, std::size_t n) {
-  return std::memcmp(x, y, n * sizeof(T)) == 0;
-}
-
 // The projectile's u(z) and u'(z) inside one region.
 class RegionProfile {
  public:
@@ -81,12 +52,11 @@ class RegionProfile {
     return forward(k, f_.integrate_decayed(r_.a, r_.begin, z, k, FixedEnd::lower));
   }
   // u at n <= kMaxBatch depths z[i] at once (forward, as u(z)): the form's decayed integral
-  // over the array. `passed`: the region is passed through whole (the terms may repeat).
-  void u_many(const double* z, double* u, std::size_t n, bool passed) const {
+  // over the array.
+  void u_many(const double* z, double* u, std::size_t n) const {
     if (n == 0) return;
     std::fill_n(u, n, r_.u_begin);
-    const DecayTerms& t =
-        passed ? memoized_terms(z, n) : decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
+    const DecayTerms& t = decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
     for (std::size_t q = 0; q < t.m; ++q) u[t.at[q]] = forward(t.k[q], t.integral[q]);
   }
   // The terms at n depths with `end` held: the region's start going forward (FixedEnd::lower,
@@ -106,28 +76,6 @@ class RegionProfile {
       f_.integrate_decayed_many(r_.a, {z0.data(), t.m}, {z1.data(), t.m}, {t.k.data(), t.m}, held,
                                 {t.integral.data(), t.m});
     return t;
-  }
-  const DecayTerms& memoized_terms(const double* z, std::size_t n) const {
-    const auto params = f_.parameters();
-    if (params.size() > kMemoParams) return decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
-    const std::type_index form = typeid(f_);
-    for (auto& e : pass_memo)
-      if (e.n == n && e.z[0] == z[0] && e.form == form && same_bits(&e.a, &r_.a, 1) &&
-          same_bits(&e.begin, &r_.begin, 1) && e.n_params == params.size() &&
-          same_bits(e.params.data(), params.data(), params.size()) && same_bits(e.z.data(), z, n)) {
-        e.used = ++pass_memo_clock;
-        return e.terms;
-      }
-    PassMemo& e = *std::min_element(pass_memo.begin(), pass_memo.end(),
-                                    [](const auto& x, const auto& y) { return x.used < y.used; });
-    e.used = ++pass_memo_clock;
-    e.n = 0;  // matches nothing until its terms are complete (a form's integral may throw)
-    decay_terms<FixedEnd::lower>(z, n, r_.begin, e.terms);
-    e.form = form, e.n_params = params.size(), e.a = r_.a, e.begin = r_.begin;
-    std::copy(params.begin(), params.end(), e.params.begin());
-    std::copy_n(z, n, e.z.begin());
-    e.n = n;
-    return e.terms;
   }
   // u at n depths z[i] at once, backward from a root d (u(d) = 0): accurate near the root,
   // where the forward form subtracts nearly equal numbers.
@@ -168,7 +116,7 @@ class RegionProfile {
   const DepthResistance& f_;
   double two_g_, two_over_m_;
   Region r_;
-  mutable DecayTerms scratch_;  // u_many's terms when they are not memoized
+  mutable DecayTerms scratch_;  // the terms of the last batch
 };
 
 // First root of u in (lo, hi] given u(lo) > 0 >= u(hi).
@@ -275,7 +223,7 @@ struct TimeIntegrand {
       else
         z_forward[nf] = z, forward[nf++] = i;
     }
-    p.u_many(z_forward.data(), u_forward.data(), nf, !ends_at_root);
+    p.u_many(z_forward.data(), u_forward.data(), nf);
     p.u_from_root_many(z_backward.data(), root, u_backward.data(), nb);
     for (std::size_t q = 0; q < nf; ++q) out[forward[q]] = value(sigma[forward[q]], u_forward[q]);
     for (std::size_t q = 0; q < nb; ++q)

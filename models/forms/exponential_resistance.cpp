@@ -125,37 +125,9 @@ double surface_decayed_integral(double f_inf, double lambda, double a, double le
   return f_inf * length * q2 * sum;
 }
 
-// The depth-space solver evaluates the integral many times with one end fixed (u(z) forward
-// from a region's start, and backward from its stop), so the erf term of that end and the part
-// of the exponential factor that depends on it repeat their arguments from call to call (the
-// caller says which end, FixedEnd). A one-entry memo per fixed end, keyed by the function and
-// its exact argument: a hit returns the very bits the call would, so results do not depend on
-// the order of calls. One memo per role, not per end of the interval: the stopping-time
-// quadrature alternates forward and backward calls (the pair of nodes either side of the
-// centre), and a memo shared by both would be overwritten at every call. The free end is never
-// memoized (it changes at every call). thread_local, so that a const form shared by threads
-// stays safe.
 enum class Fn { exp, erf, erfc };
-struct Memo {
-  Fn fn = Fn::exp;
-  double arg = std::numeric_limits<double>::quiet_NaN();  // never equal: the first call misses
-  double value = 0.0;
-};
-// The fixed lower end's erf term and its exponential factor, the fixed upper end's.
-thread_local Memo memo_lower, memo_lower_exp, memo_upper, memo_upper_exp;
-
 double evaluate(Fn fn, double arg) {
   return fn == Fn::exp ? std::exp(arg) : fn == Fn::erf ? std::erf(arg) : std::erfc(arg);
-}
-double memoized(Memo& m, Fn fn, double arg) {
-  if (arg == m.arg && fn == m.fn) return m.value;
-  m.fn = fn, m.arg = arg;
-  m.value = evaluate(fn, arg);
-  return m.value;
-}
-// The term of one end: memoized when that end is the fixed one.
-double end_term(bool fixed, Memo& m, Fn fn, double arg) {
-  return fixed ? memoized(m, fn, arg) : evaluate(fn, arg);
 }
 // Thin or shallow: L min(y1², 1) <= λ/1000, where the closed form loses digits (the series of
 // thin_decayed_integral instead).
@@ -163,14 +135,14 @@ bool thin_interval(double length, double y1, double lam) {
   return length * std::min(y1 * y1, 1.0) <= 1e-3 * lam;
 }
 // The factor E of J = λ√π/2 E [erf difference] (integrate_decayed's comment): from the lower
-// end's memoized exponential and k's e^{-aL} when z0 is fixed and both are normal numbers, else
-// one exp of the upper end's form (memoized when z1 is fixed).
+// end's exponential and k's e^{-aL} when z0 is fixed and both are normal numbers, else one exp
+// of the upper end's form.
 double square_factor(FixedEnd fixed, double a, double c, double y0, double y1, double length,
                      const Decay& k) {
   const double lower_exponent = c * (c - 2.0 * y0);
   return fixed == FixedEnd::lower && lower_exponent < 700.0 && a * length < 700.0
-             ? memoized(memo_lower_exp, Fn::exp, lower_exponent) * k.factor
-             : end_term(fixed == FixedEnd::upper, memo_upper_exp, Fn::exp, c * (c - 2.0 * y1));
+             ? std::exp(lower_exponent) * k.factor
+             : std::exp(c * (c - 2.0 * y1));
 }
 }  // namespace
 
@@ -223,10 +195,9 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
   if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
-    const bool lower = fixed == FixedEnd::lower, upper = fixed == FixedEnd::upper;
     const double e = square_factor(fixed, a, c, y0, y1, length, k);
-    auto lo = [&](Fn fn, double arg) { return end_term(lower, memo_lower, fn, arg); };
-    auto hi = [&](Fn fn, double arg) { return end_term(upper, memo_upper, fn, arg); };
+    auto lo = [](Fn fn, double arg) { return evaluate(fn, arg); };
+    auto hi = lo;
     if (x0 >= 0.0)
       j = scale * e * (lo(Fn::erfc, x0) - hi(Fn::erfc, x1));
     else if (x1 <= 0.0)
@@ -239,7 +210,7 @@ double ExponentialResistance::integrate_decayed(double a, double z0, double z1, 
 
 // Three passes over the points: each either gets its value at once (an empty, thin or
 // far-left interval: integrate_decayed itself) or has its factor scale·E and its two erf terms
-// set up, the fixed end's from its memo and the free ends' queued; then the queued erf and
+// set up, the fixed end's at once and the free ends' queued; then the queued erf and
 // erfc are taken over arrays; then J and the result, with the branches of integrate_decayed.
 void ExponentialResistance::integrate_decayed_many(double a, std::span<const double> z0,
                                                    std::span<const double> z1,
@@ -265,9 +236,10 @@ void ExponentialResistance::integrate_decayed_many(double a, std::span<const dou
   std::array<double, 2 * chunk> erf_arg, erfc_arg;
   std::array<double*, 2 * chunk> erf_to, erfc_to;
   std::size_t n_erf = 0, n_erfc = 0;
-  auto term = [&](bool held, Memo& memo, Fn fn, double arg, double& to) {
+  // The fixed end's term one by one (std::erf), the free ends' queued for the arrays.
+  auto term = [&](bool held, Fn fn, double arg, double& to) {
     if (held) {
-      to = memoized(memo, fn, arg);
+      to = evaluate(fn, arg);
     } else if (fn == Fn::erf) {
       erf_arg[n_erf] = arg, erf_to[n_erf++] = &to;
     } else {
@@ -286,16 +258,16 @@ void ExponentialResistance::integrate_decayed_many(double a, std::span<const dou
     factor[i] = scale * square_factor(fixed, a, c, y0, y1, length, k[i]);
     if (x0 >= 0.0) {
       branch[i] = right;
-      term(lower, memo_lower, Fn::erfc, x0, lo[i]);
-      term(upper, memo_upper, Fn::erfc, x1, hi[i]);
+      term(lower, Fn::erfc, x0, lo[i]);
+      term(upper, Fn::erfc, x1, hi[i]);
     } else if (x1 <= 0.0) {
       branch[i] = left;
-      term(upper, memo_upper, Fn::erfc, -x1, hi[i]);
-      term(lower, memo_lower, Fn::erfc, -x0, lo[i]);
+      term(upper, Fn::erfc, -x1, hi[i]);
+      term(lower, Fn::erfc, -x0, lo[i]);
     } else {
       branch[i] = straddle;
-      term(upper, memo_upper, Fn::erf, x1, hi[i]);
-      term(lower, memo_lower, Fn::erf, -x0, lo[i]);
+      term(upper, Fn::erf, x1, hi[i]);
+      term(lower, Fn::erf, -x0, lo[i]);
     }
   }
   std::array<double, 2 * chunk> values;

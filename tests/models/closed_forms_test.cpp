@@ -173,9 +173,8 @@ TEST_P(TwoRegime, MatchesRegionwiseClosedForm) {
   }
 }
 
-// The solver memoizes the v0-independent terms of a region the projectile passes through whole
-// (models/depth_space_solver.cpp, PassMemo). A query must give the bits of the same query made
-// first on a fresh thread (no memo) whatever came before it: the same model at other speeds,
+// The solver keeps nothing between queries: a query must give the bits of the same query made
+// first on a fresh thread whatever came before it: the same model at other speeds,
 // models that differ in one parameter by one ulp, and forms of another type with the same
 // parameter values (linear and quadratic f, both one k).
 TEST(TwoRegime, QueriesGiveTheSameBitsWhateverCameBefore) {
@@ -194,7 +193,7 @@ TEST(TwoRegime, QueriesGiveTheSameBitsWhateverCameBefore) {
     for (double v0 : speeds) {
       std::thread([&] { fresh.push_back(DepthSpaceSolver().solve(model, v0)); }).join();
       ASSERT_TRUE(fresh.back().stopped());
-      ASSERT_GT(fresh.back().depth, 0.012);  // passes region 1: the memoized case
+      ASSERT_GT(fresh.back().depth, 0.012);  // passes region 1 whole
     }
   // The same queries on this thread in three orders: by model, by speed, and backwards.
   const DepthSpaceSolver solver;

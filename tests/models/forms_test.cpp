@@ -114,9 +114,8 @@ TEST(ExponentialForm, SurfaceSeriesAgreesWithQuadratureAndTheGeneralThinPath) {
   }
 }
 
-// The exponential form memoizes the erf term of a repeated end (the solver's fixed end): a
-// memo hit must give the bits a fresh call gives, whatever the order of the calls, the two
-// kinds of call in turn included.
+// The exponential form's decayed integral is a pure function of its arguments: the same bits
+// whatever the order of the calls, the two kinds of fixed end in turn included.
 TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
   auto f = make_depth_resistance("exponential");
   f->set_parameters(std::vector{2.0, 0.01});
