@@ -318,17 +318,10 @@ Scene parse_scene(const std::string& text, const std::string& source,
   // section is read on its own, and its first bad key is one line. Sections that later ones
   // depend on (the materials, the container) end the reading when they fail, so that no line
   // follows from another.
-  std::vector<std::string> problems;
-  auto section = [&](auto&& read) {
-    try {
-      read();
-    } catch (const InputError& e) {
-      problems.emplace_back(e.what());
-    }
-  };
-  auto stop_if_any = [&] {
-    if (!problems.empty()) throw InputError::all(problems);
-  };
+  io::Violations violations;
+  auto& problems = violations.lines;
+  auto section = [&](auto&& read) { violations.section(read); };
+  auto stop_if_any = [&] { violations.throw_if_any(); };
 
   section([&] {
     if (const toml::table* t = top.subtable("scene")) {

@@ -20,4 +20,22 @@ class InputError : public std::runtime_error {
   static InputError all(const std::vector<std::string>& lines);
 };
 
+// The violations of one input, collected section by section (like Ceres' Options::IsValid): a
+// section's first InputError is one line, and throw_if_any() throws them all at once.
+class Violations {
+ public:
+  template <class Read>
+  void section(Read&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      lines.emplace_back(e.what());
+    }
+  }
+  void throw_if_any() const {
+    if (!lines.empty()) throw InputError::all(lines);
+  }
+  std::vector<std::string> lines;
+};
+
 }  // namespace gi::io

@@ -94,14 +94,9 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
 
   // Every violation at once, one line each: the mass and g, the h form, the f form, then the
   // ranges (PonceletModel::validate, the one check of them) of whatever was read.
-  std::vector<std::string> problems;
-  auto section = [&](auto&& read) {
-    try {
-      read();
-    } catch (const InputError& e) {
-      problems.emplace_back(e.what());
-    }
-  };
+  Violations violations;
+  auto& problems = violations.lines;
+  auto section = [&](auto&& read) { violations.section(read); };
   models::PonceletModel model;
   section([&] {
     if (!m.contains("mass"))
@@ -143,7 +138,7 @@ models::PonceletModel parse_model(const json& document, const std::string& sourc
       if (std::find(problems.begin(), problems.end(), line) == problems.end())
         problems.push_back(line);
     }
-  if (!problems.empty()) throw InputError::all(problems);
+  violations.throw_if_any();
   return model;
 }
 
