@@ -11,6 +11,7 @@
 
 #include "fitting/levenberg_marquardt.hpp"
 #include "fitting/model_selection.hpp"
+#include "fitting/short_number.hpp"
 #include "models/cvode_integrator.hpp"
 #include "models/depth_space_solver.hpp"
 #include "models/form_registry.hpp"
@@ -104,13 +105,6 @@ class TrajectoryMisfit {
   std::vector<double> scale_z_, scale_v_, buffer_, mask_;
   std::size_t count_ = 0;
 };
-
-// x with `digits` significant digits, for messages.
-std::string short_number(double x, int digits = 3) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
 
 // Lag-1 autocorrelation Σ r_i r_{i+1} / Σ r_i² of residuals, over those the mask keeps (an
 // empty mask keeps all): near 0 for noise around the model, near 1 for a systematic misfit.
@@ -499,8 +493,8 @@ double rms_force(const std::vector<Trace>& traces) {
 
 void information_criteria(CandidateFit& fit) {
   const double n = double(fit.residuals), p = double(fit.family.size());
-  const double mean = std::max({fit.rss / n, fit.misfit_floor * fit.misfit_floor,
-                                std::numeric_limits<double>::min()});
+  const double mean = std::max(
+      {fit.rss / n, fit.misfit_floor * fit.misfit_floor, std::numeric_limits<double>::min()});
   fit.aic = n * std::log(mean) + 2.0 * p;
   fit.bic = n * std::log(mean) + p * std::log(n);
 }

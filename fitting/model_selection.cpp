@@ -6,16 +6,11 @@
 #include <limits>
 #include <sstream>
 
+#include "fitting/short_number.hpp"
+
 namespace gi::fitting {
 
 namespace {
-
-std::string short_number(double x, int digits = 4) {
-  std::ostringstream o;
-  o.precision(digits);
-  o << x;
-  return o.str();
-}
 
 const ParameterEstimate* find(const CandidateFit& fit, const std::string& name) {
   for (const auto& p : fit.parameters)
@@ -62,7 +57,7 @@ void amplitude_reasons(const CandidateFit& fit, std::vector<std::string>& out) {
   for (const auto& p : fit.parameters)
     if (p.spec.name.starts_with("f.") && p.spec.amplitude && std::isfinite(p.sigma) &&
         !(p.value >= 2.0 * p.sigma))
-      out.push_back(p.spec.name + " = " + short_number(p.value) + " ± " +
+      out.push_back(p.spec.name + " = " + short_number(p.value, 4) + " ± " +
                     short_number(p.sigma, 2) + ": f = none within 2 sigma");
 }
 

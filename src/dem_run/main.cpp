@@ -302,7 +302,7 @@ int run(const Arguments& a) {
   if (a.engine != "dem" && a.engine != "lammps")
     throw InputError("--engine", "", a.engine, "expected dem or lammps");
   const Scene scene = load_scene(a.scene, a.overrides);
-  if (!a.speeds.empty()) check_speeds(a.speeds);
+  if (!a.speeds.empty()) check_speeds(a.speeds);  // the scene's own speeds: parse_scene
   const int threads =
       a.threads > 0 ? a.threads
                     : (scene.run.threads > 0
@@ -316,8 +316,8 @@ int run(const Arguments& a) {
                        "expected a scene with a bed (this one lists its particles explicitly)");
     if (a.engine != "dem")
       throw InputError("--plan", "", "", "expected --engine dem (the plan is of this engine)");
+    // --speeds was checked above, the scene's speeds by its reader.
     const std::vector<double> speeds = a.speeds.empty() ? scene.projectile.speeds : a.speeds;
-    check_speeds(speeds);
     return plan(a, scene, dir, threads, speeds);
   }
   gi::io::make_output_directory(dir, a.output.empty() ? "output.directory" : "-o");
@@ -367,7 +367,6 @@ int run(const Arguments& a) {
       "| file |\n");
   fmt::print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   std::fflush(stdout);
-  check_speeds(speeds);
 
   const auto [side_by_side, per_impact] =
       impact_layout(bed.grains.size() + 1, scene, speeds.size(), threads);

@@ -16,7 +16,6 @@ struct Header {
   std::uint64_t size, checksum;
 };
 static_assert(sizeof(Header) == 32);
-}  // namespace
 
 std::uint64_t fnv1a64(const std::string& bytes) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -26,6 +25,7 @@ std::uint64_t fnv1a64(const std::string& bytes) {
   }
   return h;
 }
+}  // namespace
 
 void write_checked_file(const std::string& path, std::uint64_t magic, std::uint32_t version,
                         const std::string& payload) {

@@ -16,6 +16,4 @@ void write_checked_file(const std::string& path, std::uint64_t magic, std::uint3
 // The payload of a file written by write_checked_file with this magic and version.
 std::string read_checked_file(const std::string& path, std::uint64_t magic, std::uint32_t version);
 
-std::uint64_t fnv1a64(const std::string& bytes);
-
 }  // namespace gi::io

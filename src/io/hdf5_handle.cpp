@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <atomic>
 #include <stdexcept>
 
 #include "src/io/atomic_file.hpp"
@@ -70,7 +71,7 @@ void write_file(const std::string& target, const std::function<void(const Handle
     Handle access(check(H5Pcreate(H5P_FILE_ACCESS), "file access list"), Handle::Kind::plist);
     check_status(H5Pset_fapl_core(access.get(), 1 << 20, 0), "the in-memory driver");
     // The name only tells in-memory files apart; nothing is written under it.
-    static int serial = 0;
+    static std::atomic<int> serial{0};
     const std::string name = target + ".in-memory-" + std::to_string(++serial);
     Handle file(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()),
                       "creating " + target),

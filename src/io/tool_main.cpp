@@ -3,13 +3,14 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
 #include "src/io/input_error.hpp"
+#include "src/io/parse_number.hpp"
 
 namespace gi::io {
 
@@ -69,9 +70,7 @@ std::string printable(std::string_view text, std::size_t limit) {
 
 double parse_option_number(std::string_view option, std::string_view text) {
   double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, value);
-  if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(value))
+  if (!parse_number(text, value) || !std::isfinite(value))
     throw InputError(option, "", printable(text, 60), "expected a finite number");
   return value;
 }
@@ -99,12 +98,15 @@ int run_tool(std::string_view tool, const std::function<int()>& body) {
   } catch (const InputError& e) {
     // One line per violation (InputError::all), each made printable on its own.
     const std::string_view what = e.what();
-    std::size_t lines = 0;
-    for (std::size_t start = 0; start <= what.size() && lines < kMostLines; ++lines) {
+    std::size_t lines = 0, start = 0;
+    for (; start <= what.size() && lines < kMostLines; ++lines) {
       const std::size_t end = std::min(what.find('\n', start), what.size());
       std::cerr << fmt::format("{}: error: {}\n", tool, printable(what.substr(start, end - start)));
       start = end + 1;
     }
+    if (start <= what.size())
+      std::cerr << fmt::format("{}: error: ... and {} more\n", tool,
+                               1 + std::count(what.begin() + start, what.end(), '\n'));
     status = 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << fmt::format("{}: error: {}\n", tool, printable(e.what()));

@@ -1,7 +1,6 @@
 #include "src/io/trace_file.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include "src/io/atomic_file.hpp"
 #include "src/io/hdf5_handle.hpp"
 #include "src/io/input_error.hpp"
+#include "src/io/parse_number.hpp"
 
 namespace gi::io {
 
@@ -30,11 +30,7 @@ std::string number_text(double x) {
 }
 
 bool parse_double(const std::string& text, double& value) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  const char* end = t.data() + t.size();
-  const auto r = std::from_chars(t.data(), end, value);
-  return r.ec == std::errc() && r.ptr == end;
+  return parse_number(trim(text), value);
 }
 
 // Fills v0 and checks the whole trace; `where(row)` names a row for the messages.

@@ -11,12 +11,15 @@
 #include "fitting/calibration.hpp"
 #include "fitting/synthetic_trace.hpp"
 #include "models/depth_space_solver.hpp"
-#include "models/form_registry.hpp"
+#include "tests/fitting/every_form.hpp"
 
 using namespace gi;
 using fitting::FitOptions;
 using fitting::ModelFamily;
 using fitting::Route;
+using gi::testing::Combination;
+using gi::testing::every_combination;
+using gi::testing::name_of;
 
 namespace {
 
@@ -41,23 +44,7 @@ fitting::Trace trace_of(const std::string& h, const std::string& f, double v0,
   return fitting::synthesize_trace(model_of(h, f), v0, o);
 }
 
-struct Combination {
-  std::string h, f;
-};
-std::vector<Combination> every_combination() {
-  std::vector<Combination> out;
-  for (auto h : models::velocity_drag_forms())
-    for (auto f : models::depth_resistance_forms()) out.push_back({std::string(h), std::string(f)});
-  return out;
-}
-std::string name_of(const testing::TestParamInfo<Combination>& info) {
-  std::string s = info.param.h + "_" + info.param.f;
-  for (char& c : s)
-    if (c == '-') c = '_';
-  return s;
-}
-
-class EveryForm : public testing::TestWithParam<Combination> {};
+class EveryForm : public ::testing::TestWithParam<Combination> {};
 
 TEST_P(EveryForm, TrajectoryRouteRecoversCleanParametersWithinHalfAPercent) {
   const auto [h, f] = GetParam();
@@ -89,7 +76,7 @@ TEST_P(EveryForm, ForceRouteRecoversCleanParametersWithinHalfAPercent) {
     EXPECT_NEAR(fit.theta[i], truth[i], tolerance * truth[i]) << fit.family.parameters()[i].name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, EveryForm, testing::ValuesIn(every_combination()), name_of);
+INSTANTIATE_TEST_SUITE_P(Registry, EveryForm, ::testing::ValuesIn(every_combination()), name_of);
 
 TEST(Calibration, NoisyTraceParametersLieWithinTheirReportedUncertainty) {
   // Noise of 20 µm in z and 2 mm/s in v on a 5 cm, 3 m/s impact.

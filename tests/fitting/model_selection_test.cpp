@@ -13,11 +13,14 @@
 
 #include "fitting/form_error.hpp"
 #include "fitting/synthetic_trace.hpp"
-#include "models/form_registry.hpp"
+#include "tests/fitting/every_form.hpp"
 
 using namespace gi;
 using fitting::FitOptions;
 using fitting::ModelFamily;
+using gi::testing::Combination;
+using gi::testing::every_combination;
+using gi::testing::name_of;
 
 namespace {
 
@@ -54,22 +57,6 @@ fitting::Trace trace_of(const std::string& h, const std::string& f, double rho, 
   return t;
 }
 
-struct Form {
-  std::string h, f;
-};
-std::vector<Form> every_form() {
-  std::vector<Form> out;
-  for (auto h : models::velocity_drag_forms())
-    for (auto f : models::depth_resistance_forms()) out.push_back({std::string(h), std::string(f)});
-  return out;
-}
-std::string name_of(const testing::TestParamInfo<Form>& info) {
-  std::string s = info.param.h + "_" + info.param.f;
-  for (char& c : s)
-    if (c == '-') c = '_';
-  return s;
-}
-
 std::string ranking(const std::vector<fitting::CandidateFit>& fits) {
   std::string out;
   for (const auto& c : fits) {
@@ -79,7 +66,7 @@ std::string ranking(const std::vector<fitting::CandidateFit>& fits) {
   return out;
 }
 
-class EveryFormPicksItself : public testing::TestWithParam<Form> {};
+class EveryFormPicksItself : public ::testing::TestWithParam<Combination> {};
 
 TEST_P(EveryFormPicksItself, NoiseFree) {
   const auto [h, f] = GetParam();
@@ -96,7 +83,8 @@ TEST_P(EveryFormPicksItself, WithCorrelatedNoise) {
   EXPECT_TRUE(fits.front().unsupported.empty()) << ranking(fits);
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, EveryFormPicksItself, testing::ValuesIn(every_form()), name_of);
+INSTANTIATE_TEST_SUITE_P(Registry, EveryFormPicksItself, ::testing::ValuesIn(every_combination()),
+                         name_of);
 
 TEST(ModelSelection, TheNestedSimplerFormRanksAboveTheRicherAndTheTableSaysWhy) {
   // The case that BIC alone gets wrong: a noise-free constant h + quadratic f, where a
