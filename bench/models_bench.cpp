@@ -18,7 +18,6 @@
 #include "models/form_registry.hpp"
 #include "models/forms/linear_resistance.hpp"
 #include "models/forms/two_regime_drag.hpp"
-#include "models/vector_math.hpp"
 
 using namespace gi::models;
 using clock_type = std::chrono::steady_clock;
@@ -221,28 +220,5 @@ int main(int argc, char** argv) {
                seconds.median * 1e6);
   }
 
-  // The exponential form's special function, one by one and over arrays (models/vector_math).
-  {
-    constexpr std::size_t n = 1024;
-    std::vector<double> x(n), y(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = 3.0 * double(i) / double(n);  // [0, 3)
-    auto scalar = timing(
-        [&] {
-          for (std::size_t i = 0; i < n; ++i) y[i] = std::erfc(x[i]);
-          volatile double sink = y[n / 2];
-          (void)sink;
-        },
-        repeats);
-    auto array = timing(
-        [&] {
-          vmath::erfc(x.data(), y.data(), n);
-          volatile double sink = y[n / 2];
-          (void)sink;
-        },
-        repeats);
-    fmt::print("\n## erfc on [0, 3): ns per value, min of {}\n\n", repeats);
-    fmt::print("| std::erfc | vmath::erfc ({}) |\n| --- | --- |\n", vmath::path());
-    fmt::print("| {:.2f} | {:.2f} |\n", scalar.min * 1e9 / n, array.min * 1e9 / n);
-  }
   return 0;
 }

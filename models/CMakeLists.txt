@@ -16,7 +16,6 @@ add_library(gi_models
   cvode_vector2.cpp
   closed_forms.cpp
   uehara_law.cpp
-  vector_math.cpp
 )
 add_library(gi::models ALIAS gi_models)
 target_include_directories(gi_models PUBLIC ${PROJECT_SOURCE_DIR})
@@ -25,14 +24,3 @@ target_link_libraries(gi_models
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-# glibc's vector math library (libmvec, in libc6-dev): the exponential form's erf and erfc over
-# the quadrature's nodes (models/vector_math.hpp). Without it the same calls run one by one.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  find_library(GI_LIBMVEC mvec)
-endif()
-if(GI_LIBMVEC)
-  target_sources(gi_models PRIVATE vector_math_avx2.cpp)
-  set_source_files_properties(vector_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  target_compile_definitions(gi_models PRIVATE GI_HAVE_LIBMVEC=1)
-  target_link_libraries(gi_models PRIVATE ${GI_LIBMVEC})
-endif()

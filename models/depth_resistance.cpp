@@ -6,15 +6,8 @@
 
 namespace gi::models {
 
-double DepthResistance::integrate_decayed(double a, double z0, double z1, Decay, FixedEnd) const {
+double DepthResistance::decayed_integral(double a, double z0, double z1) const {
   return decayed_integral_by_quadrature(a, z0, z1);
-}
-
-void DepthResistance::integrate_decayed_many(double a, std::span<const double> z0,
-                                             std::span<const double> z1, std::span<const Decay> k,
-                                             FixedEnd fixed, std::span<double> out) const {
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = integrate_decayed(a, z0[i], z1[i], k[i], fixed);
 }
 
 double DepthResistance::decayed_integral_by_quadrature(double a, double z0, double z1) const {

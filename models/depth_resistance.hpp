@@ -7,23 +7,14 @@
 //
 // How to add a form: write a class deriving from DepthResistance in models/forms/
 // (parameters as ParameterSpec rows, force(), force_slope(), limit_force(), clone(),
-// and integrate_decayed() if it has a closed form, integrate_decayed_many() if its special
-// functions are cheaper over arrays), then add one line to
+// and decayed_integral() if it has a closed form), then add one line to
 // models/form_registry.cpp. Neither solver changes.
 
 #include <memory>
-#include <span>
 
-#include "models/exponential_moments.hpp"
 #include "models/parametric_form.hpp"
 
 namespace gi::models {
-
-// Which end of [z0, z1] a caller holds fixed over a run of integrate_decayed calls (the
-// depth-space solver: the region's start going forward, the stop going back). A form may then
-// arrange its closed form around that end (the exponential form factors e^{-aL} out of it); the
-// value stays a pure function of the arguments, the hint included.
-enum class FixedEnd { none, lower, upper };
 
 class DepthResistance : public ParametricForm {
  public:
@@ -33,21 +24,9 @@ class DepthResistance : public ParametricForm {
   // come to rest where f >= m g.
   virtual double limit_force() const = 0;
   // I(a, z0, z1) = ∫_{z0}^{z1} exp(-a (z1 - s)) f(s) ds  [N·m], a >= 0 in 1/m, 0 <= z0 <= z1.
-  double decayed_integral(double a, double z0, double z1) const {
-    return integrate_decayed(a, z0, z1, decay(a, z1 - z0), FixedEnd::none);
-  }
-  // The same with k = decay(a, z1 - z0) given: the depth-space solver has it at every u(z), and
-  // a closed form that needs e^{-aΔ} or ∫_0^Δ e^{-ar} dr takes them from it (the exponential
-  // form). The default is decayed_integral_by_quadrature; forms with a closed form override it.
-  virtual double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const;
-  // The same at several points sharing a and the fixed end: out[i] = I(a, z0[i], z1[i]) with
-  // k[i] = decay(a, z1[i] - z0[i]); all four spans of one length. The default calls
-  // integrate_decayed point by point (the same bits); a form may evaluate its special functions
-  // for all points at once (the exponential form, through vmath), within a few ulps of the
-  // point-by-point values. The depth-space solver passes the quadrature's nodes through it.
-  virtual void integrate_decayed_many(double a, std::span<const double> z0,
-                                      std::span<const double> z1, std::span<const Decay> k,
-                                      FixedEnd fixed, std::span<double> out) const;
+  // The depth-space solver's one question to a form. The default is
+  // decayed_integral_by_quadrature; forms with a closed form override it.
+  virtual double decayed_integral(double a, double z0, double z1) const;
   // Adaptive Gauss–Kronrod quadrature of I, the reference the closed forms are tested against.
   double decayed_integral_by_quadrature(double a, double z0, double z1) const;
   virtual std::unique_ptr<DepthResistance> clone() const = 0;

@@ -1,7 +1,6 @@
 #include "models/depth_space_solver.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -16,26 +15,12 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// The most depths evaluated together (the quadrature's 21-point rule and its extensions ask for
-// at most 44 at once).
-constexpr std::size_t kMaxBatch = 48;
-
 // One h region [begin, end) with a = 2h/m and u(begin) = u_begin.
 struct Region {
   double begin = 0.0;
   double end = inf;
   double a = 0.0;
   double u_begin = 0.0;
-};
-
-// The terms of u at a batch of depths that do not depend on the speed: for the points on the
-// integrated side of the held end (their indices `at`), e^{-aΔ} and ∫_0^Δ e^{-ar} dr (k) and the
-// form's decayed integral over Δ.
-struct DecayTerms {
-  std::size_t m = 0;
-  std::array<std::size_t, kMaxBatch> at;
-  std::array<Decay, kMaxBatch> k;
-  std::array<double, kMaxBatch> integral;
 };
 
 // The projectile's u(z) and u'(z) inside one region.
@@ -48,41 +33,14 @@ class RegionProfile {
   double u(double z) const {
     const double delta = z - r_.begin;
     if (!(delta > 0.0)) return r_.u_begin;
-    const Decay k = decay(r_.a, delta);
-    return forward(k, f_.integrate_decayed(r_.a, r_.begin, z, k, FixedEnd::lower));
+    return forward(decay(r_.a, delta), f_.decayed_integral(r_.a, r_.begin, z));
   }
-  // u at n <= kMaxBatch depths z[i] at once (forward, as u(z)): the form's decayed integral
-  // over the array.
-  void u_many(const double* z, double* u, std::size_t n) const {
-    if (n == 0) return;
-    std::fill_n(u, n, r_.u_begin);
-    const DecayTerms& t = decay_terms<FixedEnd::lower>(z, n, r_.begin, scratch_);
-    for (std::size_t q = 0; q < t.m; ++q) u[t.at[q]] = forward(t.k[q], t.integral[q]);
-  }
-  // The terms at n depths with `end` held: the region's start going forward (FixedEnd::lower,
-  // the depths below it), a root going backward (FixedEnd::upper, the depths above it).
-  template <FixedEnd held>
-  const DecayTerms& decay_terms(const double* z, std::size_t n, double end, DecayTerms& t) const {
-    constexpr bool forward = held == FixedEnd::lower;
-    std::array<double, kMaxBatch> z0, z1;
-    t.m = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = forward ? z[i] - end : end - z[i];
-      if (!(delta > 0.0)) continue;
-      z0[t.m] = forward ? end : z[i], z1[t.m] = forward ? z[i] : end;
-      t.k[t.m] = decay(r_.a, delta), t.at[t.m++] = i;
-    }
-    if (t.m > 0)
-      f_.integrate_decayed_many(r_.a, {z0.data(), t.m}, {z1.data(), t.m}, {t.k.data(), t.m}, held,
-                                {t.integral.data(), t.m});
-    return t;
-  }
-  // u at n depths z[i] at once, backward from a root d (u(d) = 0): accurate near the root,
-  // where the forward form subtracts nearly equal numbers.
-  void u_from_root_many(const double* z, double d, double* u, std::size_t n) const {
-    std::fill_n(u, n, 0.0);
-    const DecayTerms& t = decay_terms<FixedEnd::upper>(z, n, d, scratch_);
-    for (std::size_t q = 0; q < t.m; ++q) u[t.at[q]] = backward(t.k[q], t.integral[q]);
+  // Backward from a root d (u(d) = 0): accurate near the root, where the forward form
+  // subtracts nearly equal numbers.
+  double u_from_root(double z, double d) const {
+    const double delta = d - z;
+    if (!(delta > 0.0)) return 0.0;
+    return backward(decay(r_.a, delta), f_.decayed_integral(r_.a, z, d));
   }
   double du(double z, double u_value) const {
     return two_g_ - two_over_m_ * f_.force(z) - r_.a * u_value;
@@ -116,7 +74,6 @@ class RegionProfile {
   const DepthResistance& f_;
   double two_g_, two_over_m_;
   Region r_;
-  mutable DecayTerms scratch_;  // the terms of the last batch
 };
 
 // First root of u in (lo, hi] given u(lo) > 0 >= u(hi).
@@ -192,42 +149,20 @@ double find_stop_depth(const RegionProfile& p, double lo, double hi, long& itera
 }
 
 // The stopping-time integrand in σ on [0, 1] over [a, a + rest]: the smoothstep substitution
-// z = a + rest σ²(3 − 2σ), which removes the 1/sqrt singularity at a stop. The quadrature hands
-// it all of a rule's nodes at once (`many`: a BatchIntegrand), so that the form can take its
-// special functions over the array.
+// z = a + rest σ²(3 − 2σ), which removes the 1/sqrt singularity at a stop.
 struct TimeIntegrand {
   const RegionProfile& p;
   double a, rest, root;
   bool ends_at_root;
 
-  double depth(double sigma) const { return a + rest * sigma * sigma * (3.0 - 2.0 * sigma); }
-  // Backward from the root near it, but only within a decay length of it: the backward form
-  // grows as e^{a (d - z)} and cancels catastrophically further up.
-  bool near_root(double sigma, double z) const {
-    return ends_at_root && sigma > 0.5 && p.region().a * (root - z) < 1.0;
-  }
-  double value(double sigma, double u) const {
+  double operator()(double sigma) const {
+    const double z = a + rest * sigma * sigma * (3.0 - 2.0 * sigma);
+    // Backward from the root near it, but only within a decay length of it: the backward form
+    // grows as e^{a (d - z)} and cancels catastrophically further up.
+    const bool near_root = ends_at_root && sigma > 0.5 && p.region().a * (root - z) < 1.0;
+    const double u = near_root ? p.u_from_root(z, root) : p.u(z);
     if (!(u > 0.0)) return 0.0;
     return 6.0 * rest * sigma * (1.0 - sigma) / std::sqrt(u);
-  }
-  void many(const double* sigma, double* out, std::size_t n) const {
-    for (; n > kMaxBatch; n -= kMaxBatch, sigma += kMaxBatch, out += kMaxBatch)
-      many(sigma, out, kMaxBatch);
-    std::array<double, kMaxBatch> z_forward, z_backward, u_forward, u_backward;
-    std::array<std::size_t, kMaxBatch> forward, backward;
-    std::size_t nf = 0, nb = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double z = depth(sigma[i]);
-      if (near_root(sigma[i], z))
-        z_backward[nb] = z, backward[nb++] = i;
-      else
-        z_forward[nf] = z, forward[nf++] = i;
-    }
-    p.u_many(z_forward.data(), u_forward.data(), nf);
-    p.u_from_root_many(z_backward.data(), root, u_backward.data(), nb);
-    for (std::size_t q = 0; q < nf; ++q) out[forward[q]] = value(sigma[forward[q]], u_forward[q]);
-    for (std::size_t q = 0; q < nb; ++q)
-      out[backward[q]] = value(sigma[backward[q]], u_backward[q]);
   }
 };
 

@@ -93,10 +93,8 @@ inline ExponentialMoments exponential_moments(double x) {
 
 // e^{-aΔ} and ∫_0^Δ e^{-a r} dr = Δ eps_0(aΔ) together, a >= 0, Δ >= 0. Below aΔ = 1 both come
 // from one polynomial, eps_0 (e^{-x} = 1 - x eps_0(x) loses nothing there, e^{-x} >= 1/e),
-// instead of an exp and an expm1: the depth-space solver needs the pair at every u(z), and
-// hands it on to the form's decayed integral (DepthResistance::integrate_decayed). Two doubles,
-// so that it travels in registers (passing a larger struct through the virtual call measured
-// slower than recomputing, benchmarks.md).
+// instead of an exp and an expm1: the depth-space solver needs the pair at every u(z), and the
+// exponential form's closed form needs it over its interval.
 struct Decay {
   double factor;  // e^{-aΔ}
   double length;  // ∫_0^Δ e^{-a r} dr, m

@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <type_traits>
 
 namespace gi::models {
 
@@ -139,41 +138,16 @@ inline double rule_asc(double mean, double w_centre, double f_centre, const doub
     asc += w[j] * (std::abs(f_minus[j] - mean) + std::abs(f_plus[j] - mean));
   return asc;
 }
-// An integrand that can also evaluate a whole array of abscissae in one call,
-// f.many(s, values, n): the rules then hand it all their new nodes at once.
-template <class F>
-concept BatchIntegrand = requires(const F& f, const double* s, double* v, std::size_t n) {
-  f.many(s, v, n);
-};
 // f at c ∓ r x_j for the n nodes x (positive halves), and at c itself when `centre` is given.
-// The same values whether taken one by one or in one batch.
 template <class F>
 void sample_pairs(F& f, double c, double r, const double* x, int n, double* minus, double* plus,
                   double* centre = nullptr) {
-  if constexpr (BatchIntegrand<std::remove_cvref_t<F>>) {
-    constexpr int most = 22;  // the 87-point rule's new pairs
-    std::array<double, 2 * most + 1> s, v;
-    for (int done = 0; done < n; done += most) {
-      const int m = std::min(most, n - done);
-      for (int j = 0; j < m; ++j) {
-        const double dx = r * x[done + j];
-        s[std::size_t(2 * j)] = c - dx, s[std::size_t(2 * j + 1)] = c + dx;
-      }
-      const bool with_centre = centre && done + m == n;
-      if (with_centre) s[std::size_t(2 * m)] = c;
-      f.many(s.data(), v.data(), std::size_t(2 * m + with_centre));
-      for (int j = 0; j < m; ++j)
-        minus[done + j] = v[std::size_t(2 * j)], plus[done + j] = v[std::size_t(2 * j + 1)];
-      if (with_centre) *centre = v[std::size_t(2 * m)];
-    }
-  } else {
-    for (int j = 0; j < n; ++j) {
-      const double dx = r * x[j];
-      minus[j] = f(c - dx);
-      plus[j] = f(c + dx);
-    }
-    if (centre) *centre = f(c);
+  for (int j = 0; j < n; ++j) {
+    const double dx = r * x[j];
+    minus[j] = f(c - dx);
+    plus[j] = f(c + dx);
   }
+  if (centre) *centre = f(c);
 }
 // Σ w_j (f(c - r x_j) + f(c + r x_j)).
 inline double pair_sum(const double* w, const double* minus, const double* plus, int n) {

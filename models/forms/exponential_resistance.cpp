@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <numbers>
 
-#include "models/vector_math.hpp"
+#include "models/exponential_moments.hpp"
 
 namespace gi::models {
 
@@ -35,7 +34,7 @@ double erfcx(double x) {
 }
 
 // eps_n(x) = ∫_0^1 t^n e^{-x t} dt for n = 0..terms, each to a relative few ulps, from
-// eps_0(x) and e^{-x} (which the caller has: Decay): the upward recurrence
+// eps_0(x) and e^{-x} (the caller's Decay): the upward recurrence
 // eps_n = (n eps_{n-1} - e^{-x}) / x for n <= x (errors shrink by n/x), Miller's downward
 // recurrence eps_{n-1} = (x eps_n + e^{-x}) / n for n > x, started from a guess just far
 // enough up: its error shrinks by x/m at each step down from m, so the start is the first order
@@ -125,24 +124,10 @@ double surface_decayed_integral(double f_inf, double lambda, double a, double le
   return f_inf * length * q2 * sum;
 }
 
-enum class Fn { exp, erf, erfc };
-double evaluate(Fn fn, double arg) {
-  return fn == Fn::exp ? std::exp(arg) : fn == Fn::erf ? std::erf(arg) : std::erfc(arg);
-}
 // Thin or shallow: L min(y1², 1) <= λ/1000, where the closed form loses digits (the series of
 // thin_decayed_integral instead).
 bool thin_interval(double length, double y1, double lam) {
   return length * std::min(y1 * y1, 1.0) <= 1e-3 * lam;
-}
-// The factor E of J = λ√π/2 E [erf difference] (integrate_decayed's comment): from the lower
-// end's exponential and k's e^{-aL} when z0 is fixed and both are normal numbers, else one exp
-// of the upper end's form.
-double square_factor(FixedEnd fixed, double a, double c, double y0, double y1, double length,
-                     const Decay& k) {
-  const double lower_exponent = c * (c - 2.0 * y0);
-  return fixed == FixedEnd::lower && lower_exponent < 700.0 && a * length < 700.0
-             ? std::exp(lower_exponent) * k.factor
-             : std::exp(c * (c - 2.0 * y1));
 }
 }  // namespace
 
@@ -167,10 +152,7 @@ double ExponentialResistance::force_slope(double z) const {
 
 // ∫ e^{-a(z1-s)} f_inf (1 - e^{-(s/λ)²}) ds = f_inf [(1 - e^{-aL})/a - J],  L = z1 - z0, and
 // completing the square (c = aλ/2, x = s/λ - c) gives J = λ√π/2 E [erf x1 - erf x0] with
-// E = e^{x1² - (z1/λ)²} = e^{c (c - 2 z1/λ)} = e^{c (c - 2 z0/λ)} e^{-aL}: with z0 held fixed
-// (FixedEnd::lower) the first factor repeats and e^{-aL} is k's, so no exp is left to take,
-// where both factors are normal numbers (exponents below 700); otherwise one exp of the first
-// form, which repeats with z1 fixed. The erf difference is taken on the
+// E = e^{x1² - (z1/λ)²} = e^{c (c - 2 z1/λ)}. The erf difference is taken on the
 // side where it does not cancel beyond the difference itself:
 //   x0 >= 0:      erfc x0 - erfc x1       (E <= 1: nothing overflows; what underflows is
 //                                          below 1e-290 of the result)
@@ -179,111 +161,31 @@ double ExponentialResistance::force_slope(double z) const {
 // Further left (-x1 >= 25, a thick decay with c > 25 above z1) each term keeps its own
 // scaling, J = λ√π/2 [e^{-(z1/λ)²} erfcx(-x1) - e^{-aL - (z0/λ)²} erfcx(-x0)], every exponent
 // <= 0.
-double ExponentialResistance::integrate_decayed(double a, double z0, double z1, Decay k,
-                                                FixedEnd fixed) const {
+double ExponentialResistance::decayed_integral(double a, double z0, double z1) const {
   if (!(z1 > z0)) return 0.0;
   const double lam = lambda(), length = z1 - z0;
+  if (thin_interval(length, z1 / lam, lam) && z0 == 0.0 && a * length <= 0.25)
+    return surface_decayed_integral(f_inf(), lam, a, length);
+  const Decay k = decay(a, length);  // e^{-aL} and (1 - e^{-aL})/a
   if (thin_interval(length, z1 / lam, lam))
-    return z0 == 0.0 && a * length <= 0.25 ? surface_decayed_integral(f_inf(), lam, a, length)
-                                           : thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
+    return thin_decayed_integral(f_inf(), lam, a, z0, z1, k);
   const double c = 0.5 * a * lam;
   const double y0 = z0 / lam, y1 = z1 / lam;
   const double x0 = y0 - c, x1 = y1 - c;
   const double scale = 0.5 * lam * std::sqrt(std::numbers::pi);
-  // e^{-aL} and (1 - e^{-aL})/a come with k.
   double j;
   if (x1 <= -25.0) {
     j = scale * (std::exp(-y1 * y1) * erfcx(-x1) - k.factor * std::exp(-y0 * y0) * erfcx(-x0));
   } else {
-    const double e = square_factor(fixed, a, c, y0, y1, length, k);
-    auto lo = [](Fn fn, double arg) { return evaluate(fn, arg); };
-    auto hi = lo;
+    const double e = std::exp(c * (c - 2.0 * y1));
     if (x0 >= 0.0)
-      j = scale * e * (lo(Fn::erfc, x0) - hi(Fn::erfc, x1));
+      j = scale * e * (std::erfc(x0) - std::erfc(x1));
     else if (x1 <= 0.0)
-      j = scale * e * (hi(Fn::erfc, -x1) - lo(Fn::erfc, -x0));
+      j = scale * e * (std::erfc(-x1) - std::erfc(-x0));
     else
-      j = scale * e * (hi(Fn::erf, x1) + lo(Fn::erf, -x0));
+      j = scale * e * (std::erf(x1) + std::erf(-x0));
   }
   return f_inf() * (k.length - j);
-}
-
-// Three passes over the points: each either gets its value at once (an empty, thin or
-// far-left interval: integrate_decayed itself) or has its factor scale·E and its two erf terms
-// set up, the fixed end's at once and the free ends' queued; then the queued erf and
-// erfc are taken over arrays; then J and the result, with the branches of integrate_decayed.
-void ExponentialResistance::integrate_decayed_many(double a, std::span<const double> z0,
-                                                   std::span<const double> z1,
-                                                   std::span<const Decay> k, FixedEnd fixed,
-                                                   std::span<double> out) const {
-  constexpr std::size_t chunk = 32;
-  if (out.size() > chunk) {
-    for (std::size_t i = 0; i < out.size(); i += chunk) {
-      const std::size_t m = std::min(chunk, out.size() - i);
-      integrate_decayed_many(a, z0.subspan(i, m), z1.subspan(i, m), k.subspan(i, m), fixed,
-                             out.subspan(i, m));
-    }
-    return;
-  }
-  const double lam = lambda(), f = f_inf();
-  const double c = 0.5 * a * lam;
-  const double scale = 0.5 * lam * std::sqrt(std::numbers::pi);
-  const bool lower = fixed == FixedEnd::lower, upper = fixed == FixedEnd::upper;
-  enum Branch : std::uint8_t { done, right, left, straddle };  // x0 >= 0, x1 <= 0, x0 < 0 < x1
-  std::array<Branch, chunk> branch;
-  std::array<double, chunk> factor, lo, hi;
-  // Queued free terms: their argument, and where the value goes (lo or hi of point i).
-  std::array<double, 2 * chunk> erf_arg, erfc_arg;
-  std::array<double*, 2 * chunk> erf_to, erfc_to;
-  std::size_t n_erf = 0, n_erfc = 0;
-  // The fixed end's term one by one (std::erf), the free ends' queued for the arrays.
-  auto term = [&](bool held, Fn fn, double arg, double& to) {
-    if (held) {
-      to = evaluate(fn, arg);
-    } else if (fn == Fn::erf) {
-      erf_arg[n_erf] = arg, erf_to[n_erf++] = &to;
-    } else {
-      erfc_arg[n_erfc] = arg, erfc_to[n_erfc++] = &to;
-    }
-  };
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    branch[i] = done;
-    const double length = z1[i] - z0[i];
-    const double y1 = z1[i] / lam, y0 = z0[i] / lam;
-    const double x0 = y0 - c, x1 = y1 - c;
-    if (!(z1[i] > z0[i]) || thin_interval(length, y1, lam) || x1 <= -25.0) {
-      out[i] = integrate_decayed(a, z0[i], z1[i], k[i], fixed);
-      continue;
-    }
-    factor[i] = scale * square_factor(fixed, a, c, y0, y1, length, k[i]);
-    if (x0 >= 0.0) {
-      branch[i] = right;
-      term(lower, Fn::erfc, x0, lo[i]);
-      term(upper, Fn::erfc, x1, hi[i]);
-    } else if (x1 <= 0.0) {
-      branch[i] = left;
-      term(upper, Fn::erfc, -x1, hi[i]);
-      term(lower, Fn::erfc, -x0, lo[i]);
-    } else {
-      branch[i] = straddle;
-      term(upper, Fn::erf, x1, hi[i]);
-      term(lower, Fn::erf, -x0, lo[i]);
-    }
-  }
-  std::array<double, 2 * chunk> values;
-  // Every point not done queues its free end (at least one term): none queued, all done.
-  if (n_erf + n_erfc == 0) return;
-  vmath::erf(erf_arg.data(), values.data(), n_erf);
-  for (std::size_t q = 0; q < n_erf; ++q) *erf_to[q] = values[q];
-  vmath::erfc(erfc_arg.data(), values.data(), n_erfc);
-  for (std::size_t q = 0; q < n_erfc; ++q) *erfc_to[q] = values[q];
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (branch[i] == done) continue;
-    const double j = branch[i] == right  ? factor[i] * (lo[i] - hi[i])
-                     : branch[i] == left ? factor[i] * (hi[i] - lo[i])
-                                         : factor[i] * (hi[i] + lo[i]);
-    out[i] = f * (k[i].length - j);
-  }
 }
 
 }  // namespace gi::models

@@ -19,14 +19,9 @@ class ExponentialResistance final : public DepthResistance {
   double force(double z) const override;
   double force_slope(double z) const override;
   double limit_force() const override { return f_inf(); }
-  // Closed form through one exp and an erf or erfc pair (erfcx far from the centre of the
+  // Closed form through two exps and an erf or erfc pair (erfcx far from the centre of the
   // completed square); no quadrature.
-  double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const override;
-  // The same closed form with the free ends' erf and erfc taken over the array (vmath); the
-  // fixed end's term, the thin intervals and the far-left case as in integrate_decayed.
-  void integrate_decayed_many(double a, std::span<const double> z0, std::span<const double> z1,
-                              std::span<const Decay> k, FixedEnd fixed,
-                              std::span<double> out) const override;
+  double decayed_integral(double a, double z0, double z1) const override;
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<ExponentialResistance>(*this);
   }

@@ -21,7 +21,7 @@ double LinearResistance::limit_force() const {
 }
 
 // With r = z1 - s: k ∫_0^Δ e^{-a r} (z0 + Δ - r) dr = k Δ [z0 eps0 + Δ (eps0 - eps1)].
-double LinearResistance::integrate_decayed(double a, double z0, double z1, Decay, FixedEnd) const {
+double LinearResistance::decayed_integral(double a, double z0, double z1) const {
   const double delta = z1 - z0;
   if (!(delta > 0.0)) return 0.0;
   const auto eps = exponential_moments(a * delta);

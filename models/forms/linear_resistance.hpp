@@ -17,7 +17,7 @@ class LinearResistance final : public DepthResistance {
   double force(double z) const override { return k() * z; }
   double force_slope(double) const override { return k(); }
   double limit_force() const override;
-  double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const override;
+  double decayed_integral(double a, double z0, double z1) const override;
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<LinearResistance>(*this);
   }

@@ -15,7 +15,7 @@ class NoResistance final : public DepthResistance {
   double force(double) const override { return 0.0; }
   double force_slope(double) const override { return 0.0; }
   double limit_force() const override { return 0.0; }
-  double integrate_decayed(double, double, double, Decay, FixedEnd) const override { return 0.0; }
+  double decayed_integral(double, double, double) const override { return 0.0; }
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<NoResistance>(*this);
   }

@@ -22,8 +22,7 @@ double QuadraticResistance::limit_force() const {
 
 // With r = z1 - s and w = s - z0 = Δ - r ∈ [0, Δ], f(s) = k (z0^2 + 2 z0 w + w^2), and
 // ∫_0^Δ e^{-a r} w^n dr = Δ^{n+1} ∫_0^1 (1 - t)^n e^{-aΔ t} dt expands into eps_0..eps_2.
-double QuadraticResistance::integrate_decayed(double a, double z0, double z1, Decay,
-                                              FixedEnd) const {
+double QuadraticResistance::decayed_integral(double a, double z0, double z1) const {
   const double delta = z1 - z0;
   if (!(delta > 0.0)) return 0.0;
   const auto eps = exponential_moments(a * delta);

@@ -16,7 +16,7 @@ class QuadraticResistance final : public DepthResistance {
   double force(double z) const override { return k() * z * z; }
   double force_slope(double z) const override { return 2.0 * k() * z; }
   double limit_force() const override;
-  double integrate_decayed(double a, double z0, double z1, Decay k, FixedEnd fixed) const override;
+  double decayed_integral(double a, double z0, double z1) const override;
   std::unique_ptr<DepthResistance> clone() const override {
     return std::make_unique<QuadraticResistance>(*this);
   }

@@ -69,8 +69,7 @@ TEST_P(DepthForms, DecayedIntegralAgreesWithQuadrature) {
 
 // The exponential form's closed form takes the erf difference one of four ways, by where the
 // completed square's centre c = aλ/2 lies against z0/λ and z1/λ (and the fourth, c > z1/λ + 25,
-// with each term scaled apart). Every way, and both sides of each switch, against quadrature,
-// with every FixedEnd hint (with z0 held the factor E is taken from e^{-aL}, where that is safe).
+// with each term scaled apart). Every way, and both sides of each switch, against quadrature.
 TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
   auto f = make_depth_resistance("exponential");
   const double lambda = 0.01;
@@ -84,13 +83,10 @@ TEST(ExponentialForm, DecayedIntegralOnEveryBranchAgreesWithQuadrature) {
       if (y0 < 0.0 || !(y1 > y0)) continue;
       const double z0 = y0 * lambda, z1 = y1 * lambda;
       const double numeric = f->decayed_integral_by_quadrature(a, z0, z1);
-      for (auto fixed : {FixedEnd::none, FixedEnd::lower, FixedEnd::upper}) {
-        const double closed = f->integrate_decayed(a, z0, z1, decay(a, z1 - z0), fixed);
-        ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
-        EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
-            << "c=" << c << " [" << y0 << "," << y1 << "] (z / lambda), hint "
-            << static_cast<int>(fixed);
-      }
+      const double closed = f->decayed_integral(a, z0, z1);
+      ASSERT_TRUE(std::isfinite(closed)) << "c=" << c << " [" << y0 << "," << y1 << "]";
+      EXPECT_NEAR(closed, numeric, 1e-12 * std::abs(numeric) + 1e-300)
+          << "c=" << c << " [" << y0 << "," << y1 << "] (z / lambda)";
     }
   }
 }
@@ -110,87 +106,6 @@ TEST(ExponentialForm, SurfaceSeriesAgreesWithQuadratureAndTheGeneralThinPath) {
       const double numeric = f->decayed_integral_by_quadrature(a, 0.0, length);
       EXPECT_NEAR(surface, numeric, 5e-14 * numeric) << "q=" << q << " x=" << x;
       EXPECT_NEAR(surface, general, 2e-14 * general) << "q=" << q << " x=" << x;
-    }
-  }
-}
-
-// The exponential form's decayed integral is a pure function of its arguments: the same bits
-// whatever the order of the calls, the two kinds of fixed end in turn included.
-TEST(ExponentialForm, DecayedIntegralDoesNotDependOnTheOrderOfCalls) {
-  auto f = make_depth_resistance("exponential");
-  f->set_parameters(std::vector{2.0, 0.01});
-  std::vector<std::pair<double, double>> ends;
-  for (double z : {0.004, 0.011, 0.02, 0.035, 0.06}) ends.push_back({0.002, z});  // z0 fixed
-  for (double z : {0.0, 0.004, 0.011, 0.02, 0.03}) ends.push_back({z, 0.035});    // z1 fixed
-  for (double a : {0.0, 30.0, 4000.0}) {
-    // The first five with z0 held (the solver's forward calls), the rest with z1 held.
-    auto integral = [&](std::size_t i) {
-      const auto [z0, z1] = ends[i];
-      return f->integrate_decayed(a, z0, z1, decay(a, z1 - z0),
-                                  i < 5 ? FixedEnd::lower : FixedEnd::upper);
-    };
-    std::vector<double> forward, backward(ends.size()), interleaved(ends.size());
-    for (std::size_t i = 0; i < ends.size(); ++i) forward.push_back(integral(i));
-    for (std::size_t i = ends.size(); i-- > 0;) backward[i] = integral(i);
-    // Held-z0 and held-z1 calls in turn, as the stopping-time quadrature makes them.
-    for (std::size_t i = 0; i < 5; ++i) {
-      interleaved[i] = integral(i);
-      interleaved[i + 5] = integral(i + 5);
-    }
-    for (std::size_t i = 0; i < ends.size(); ++i) {
-      EXPECT_EQ(forward[i], backward[i])
-          << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
-      EXPECT_EQ(forward[i], interleaved[i])
-          << "a=" << a << " [" << ends[i].first << "," << ends[i].second << "]";
-      const double numeric = f->decayed_integral_by_quadrature(a, ends[i].first, ends[i].second);
-      EXPECT_NEAR(forward[i], numeric, 1e-12 * std::abs(numeric) + 1e-300);
-    }
-  }
-}
-
-// integrate_decayed_many, which the depth-space solver feeds with a rule's nodes, against
-// integrate_decayed point by point: the same bits from the default (every form but the
-// exponential), and within a few ulps of the integral's scale from the exponential form, whose
-// erf and erfc go over the array (vmath). Batches with one end held, as the solver makes them,
-// and with neither, at every decay rate of the integral tests above; lengths 0 to 40 (longer
-// than the form's chunk of 32).
-TEST_P(DepthForms, ManyPointsAtOnceAgreeWithOneAtATime) {
-  auto f = make_depth_resistance(GetParam());
-  f->set_parameters(sample_parameters(*f, 0.03));
-  const bool same_bits = GetParam() != "exponential";
-  for (double a : {0.0, 0.5, 40.0, 3e3, 9e3}) {
-    for (auto fixed : {FixedEnd::none, FixedEnd::lower, FixedEnd::upper}) {
-      for (std::size_t n : {0u, 1u, 5u, 33u, 40u}) {
-        std::vector<double> z0(n), z1(n), out(n, -1.0);
-        std::vector<Decay> k(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          // Depths from 0 to 0.3 m, with empty, thin and long intervals among them.
-          const double free = 0.3 * double((i * 7) % 41) / 40.0;
-          const double held = 0.02;
-          z0[i] =
-              fixed == FixedEnd::upper ? std::min(free, held) : held * (fixed != FixedEnd::none);
-          z1[i] = fixed == FixedEnd::upper ? held : std::max(free, z0[i]);
-          if (fixed == FixedEnd::none) z0[i] = 0.5 * free, z1[i] = free + 1e-5 * double(i % 3);
-          if (i % 11 == 4) z1[i] = z0[i] + 1e-9;  // a thin one
-          k[i] = decay(a, z1[i] - z0[i]);
-        }
-        f->integrate_decayed_many(a, z0, z1, k, fixed, out);
-        for (std::size_t i = 0; i < n; ++i) {
-          const double one = f->integrate_decayed(a, z0[i], z1[i], k[i], fixed);
-          const auto where = [&] {
-            return std::string(GetParam()) + " a=" + std::to_string(a) + " n=" + std::to_string(n) +
-                   " [" + std::to_string(z0[i]) + "," + std::to_string(z1[i]) + "] hint " +
-                   std::to_string(int(fixed));
-          };
-          if (same_bits) {
-            EXPECT_EQ(out[i], one) << where();
-          } else {
-            // The erf difference scaled by f_inf λ: its few ulps bound the difference.
-            const double scale = f->limit_force() * 0.03 + std::abs(one);
-            EXPECT_NEAR(out[i], one, 1e-14 * scale) << where();
-          }
-        }
-      }
     }
   }
 }
