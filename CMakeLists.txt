@@ -13,6 +13,13 @@ endif()
 option(GI_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(GI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GI_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(GI_BUILD_PYTHON "Build the Python module granimpact (pybind11; docs/python.md)" ON)
+
+# The libraries are linked into the Python module too, a shared object: position-independent
+# code (Debian's GCC makes every executable PIE anyway), without semantic interposition, so that
+# calls inside a library still inline as they do in an executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>)
 
 # Warnings for our own targets only (never for the system headers we include).
 add_library(gi_warnings INTERFACE)
@@ -30,6 +37,14 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
+if(GI_BUILD_PYTHON)
+  # Debian's interpreter, whose numpy the module's tests use (not a python3 earlier on the PATH).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+endif()
 
 include_directories(${PROJECT_SOURCE_DIR})
 configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)

@@ -91,4 +91,12 @@ std::vector<double> ModelFamily::from_unit(std::span<const double> unit) const {
   return theta;
 }
 
+std::size_t largest_family_size() {
+  std::size_t most = 0;
+  for (auto h : models::velocity_drag_forms())
+    for (auto f : models::depth_resistance_forms())
+      most = std::max(most, ModelFamily(std::string(h), std::string(f)).size());
+  return most;
+}
+
 }  // namespace gi::fitting

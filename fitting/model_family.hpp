@@ -48,4 +48,7 @@ class ModelFamily {
   std::vector<FittedParameter> parameters_;
 };
 
+// The most parameters of any h × f family of the registry: a trace needs more samples than that.
+std::size_t largest_family_size();
+
 }  // namespace gi::fitting

@@ -41,3 +41,11 @@ target_compile_definitions(gi_dem_run PRIVATE GI_SCENE_DIR="${PROJECT_SOURCE_DIR
 add_executable(dem_run dem_run/main.cpp)
 target_link_libraries(dem_run PRIVATE gi_tool_main gi_dem_run gi::io CLI11::CLI11 fmt::fmt gi_warnings)
 set_target_properties(dem_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The Python module (docs/python.md): build/python/granimpact*.so; PYTHONPATH=build/python.
+if(GI_BUILD_PYTHON)
+  pybind11_add_module(granimpact python/granimpact.cpp)
+  target_link_libraries(granimpact PRIVATE gi_predict gi_fit_report gi_dem_run gi_tool_main gi::io
+                                           fmt::fmt nlohmann_json::nlohmann_json gi_warnings)
+  set_target_properties(granimpact PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+endif()

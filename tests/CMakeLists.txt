@@ -141,3 +141,12 @@ foreach(fault unwritable full)
   set_tests_properties(OutputFaults.${fault} PROPERTIES LABELS tools TIMEOUT 600
                        SKIP_RETURN_CODE 77)
 endforeach()
+
+# The Python module (tests/python, pytest): the bindings against exact solutions, the tools' files
+# and their error contract, Ctrl-C during a DEM impact, and the docs/python.md example as a script.
+if(GI_BUILD_PYTHON)
+  add_test(NAME Python.granimpact
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.granimpact PROPERTIES LABELS tools TIMEOUT 900
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GI_BIN=${PROJECT_BINARY_DIR}/bin")
+endif()

@@ -501,4 +501,26 @@ Bed read_bed(const std::string& path) {
   return bed;
 }
 
+FoundBed find_bed(const Scene& scene, const std::string& given, const std::filesystem::path& dir) {
+  const std::string file = given.empty() ? scene.bed.file : given;
+  if (!file.empty()) {
+    const bool hdf5 = file.ends_with(".h5") || file.ends_with(".hdf5");
+    if (!hdf5) return {import_bed_text(scene, file), file, false};
+    Bed bed = read_bed(file);
+    check_particles(scene, bed.grains, file, "grain");
+    return {std::move(bed), file, false};
+  }
+  const std::string path = (dir / "bed.h5").string();
+  if (std::filesystem::exists(path)) {
+    auto h5 = io::hdf5::open_read(path);
+    // A bed written before the contact springs were stored is prepared again: it would not
+    // start at rest.
+    if (h5 && io::hdf5::has_attribute(h5, "bed_key") &&
+        io::hdf5::read_string_attribute(h5, "bed_key") == bed_key(scene) &&
+        io::hdf5::exists(h5, "springs"))
+      return {read_bed(path), path, true};
+  }
+  return {std::nullopt, path, false};
+}
+
 }  // namespace gi::dem_run

@@ -2,7 +2,9 @@
 // Beds: prepared by loose random insertion and deposition under gravity, imported from a text
 // file, measured (height, packing fraction, coordination), written to and read from HDF5.
 
+#include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,5 +59,16 @@ Bed read_bed(const std::string& path);
 // A key of what the bed depends on (materials, container, bed, seed), stored in the bed file so
 // that a later run reuses it only when it would prepare the same bed.
 std::string bed_key(const Scene& scene);
+
+// The bed an impact starts from without preparing one: `given` (an HDF5 bed, or a text file of
+// x y z radius per line; checked against the scene), else the one this scene wrote to
+// DIR/bed.h5 before (the same bed_key, its springs stored). nullopt when it has to be prepared.
+// `bed_path` is where the bed is, or where a prepared one goes; `reused` says it came from DIR.
+struct FoundBed {
+  std::optional<Bed> bed;
+  std::string path;
+  bool reused = false;
+};
+FoundBed find_bed(const Scene& scene, const std::string& given, const std::filesystem::path& dir);
 
 }  // namespace gi::dem_run

@@ -56,20 +56,6 @@ struct Arguments {
   long probe_steps = 50;
 };
 
-std::string speed_name(double v) {
-  std::string s = fmt::format("{:g}", v);
-  for (char& c : s)
-    if (c == '.') c = 'p';
-  return s;
-}
-
-bool has_suffix(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// The bed given (--bed, or the scene's bed.file), or the one this scene wrote to DIR/bed.h5
-// before; nothing when it has to be prepared. bed_path: where it is (or will be written).
 // Ctrl-C or a job scheduler's SIGTERM during impacts: the running impacts checkpoint at their
 // next sample and stop as "interrupted" (--resume continues them); speeds not yet started are
 // skipped. A second signal ends the process at once (the handler restores the default).
@@ -83,32 +69,14 @@ void request_stop(int number) {
   std::signal(number, SIG_DFL);
 }
 
-std::optional<Bed> existing_bed(const Scene& scene, const Arguments& a,
-                                const std::filesystem::path& dir, std::string& bed_path) {
-  std::string given = a.bed.empty() ? scene.bed.file : a.bed;
-  if (!given.empty()) {
-    bed_path = given;
-    if (!has_suffix(given, ".h5") && !has_suffix(given, ".hdf5"))
-      return import_bed_text(scene, given);
-    Bed bed = read_bed(given);
-    check_particles(scene, bed.grains, given, "grain");
-    return bed;
-  }
-  bed_path = (dir / "bed.h5").string();
-  if (std::filesystem::exists(bed_path)) {
-    auto file = gi::io::hdf5::open_read(bed_path);
-    // A bed written before the contact springs were stored is prepared again: it would not
-    // start at rest.
-    if (file && gi::io::hdf5::has_attribute(file, "bed_key") &&
-        gi::io::hdf5::read_string_attribute(file, "bed_key") == bed_key(scene) &&
-        gi::io::hdf5::exists(file, "springs")) {
-      if (!a.quiet)
-        std::cerr << "dem_run: reusing the bed " << bed_path
-                  << " (same materials, container, bed and seed)\n";
-      return read_bed(bed_path);
-    }
-  }
-  return std::nullopt;
+// The bed given (--bed, or the scene's bed.file), or the one this scene wrote to DIR/bed.h5
+// before (find_bed), saying so when it is reused.
+FoundBed existing_bed(const Scene& scene, const Arguments& a, const std::filesystem::path& dir) {
+  FoundBed found = find_bed(scene, a.bed, dir);
+  if (found.reused && !a.quiet)
+    std::cerr << "dem_run: reusing the bed " << found.path
+              << " (same materials, container, bed and seed)\n";
+  return found;
 }
 
 // Progress in a log file (stderr not a terminal): a plain line at most every --log-every seconds,
@@ -138,7 +106,9 @@ Bed obtain_bed(const Scene& scene, const Arguments& a, const std::filesystem::pa
     else if (log.due())
       std::cerr << line << std::endl;
   };
-  if (std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path)) return std::move(*bed);
+  FoundBed found = existing_bed(scene, a, dir);
+  bed_path = found.path;
+  if (found.bed) return std::move(*found.bed);
   Bed bed = prepare_bed(scene, threads, say);
   if (chatty) std::cerr << "\r\033[K";
   write_bed(bed_path, bed, scene);
@@ -180,8 +150,9 @@ std::string hours(double seconds) {
 // written.
 int plan(const Arguments& a, const Scene& scene, const std::filesystem::path& dir, int threads,
          const std::vector<double>& speeds) {
-  std::string bed_path;
-  const std::optional<Bed> bed = existing_bed(scene, a, dir, bed_path);
+  const FoundBed found = existing_bed(scene, a, dir);
+  const std::optional<Bed>& bed = found.bed;
+  const std::string& bed_path = found.path;
   const auto [side_by_side, per_impact] =
       impact_layout(bed ? bed->grains.size() + 1 : 1, scene, speeds.size(), threads);
   if (bed)
@@ -265,7 +236,7 @@ int run_lammps(const Arguments& a, const Scene& scene, const std::filesystem::pa
     fmt::print("| --- | --- | --- | --- | --- | --- | --- |\n");
   }
   for (double v0 : speeds) {
-    const std::string name = "impact-v" + speed_name(v0);
+    const std::string name = impact_name(v0);
     const lmp::Deck deck = lmp::write_impact_deck(scene, bed->grains, v0, ldir.string(), name);
     const auto t0 = std::chrono::steady_clock::now();
     if (!go(deck)) continue;
@@ -303,11 +274,7 @@ int run(const Arguments& a) {
     throw InputError("--engine", "", a.engine, "expected dem or lammps");
   const Scene scene = load_scene(a.scene, a.overrides);
   if (!a.speeds.empty()) check_speeds(a.speeds);  // the scene's own speeds: parse_scene
-  const int threads =
-      a.threads > 0 ? a.threads
-                    : (scene.run.threads > 0
-                           ? scene.run.threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const int threads = scene.thread_count(a.threads);
   const bool chatty = !a.quiet && isatty(STDERR_FILENO);
   const std::filesystem::path dir = a.output.empty() ? scene.output.directory : a.output;
   if (a.plan) {
@@ -403,7 +370,7 @@ int run(const Arguments& a) {
       else
         std::cerr << "\r\033[K" << text(v0, p) << std::flush;
     };
-    const std::string stem = (dir / ("impact-v" + speed_name(v0))).string();
+    const std::string stem = (dir / (impact_name(v0))).string();
     const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume,
                                &stop_requested};
     const ImpactResult r = run_impact(scene, bed.grains, springs, v0, per_impact, progress, cp);

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/core.h>
+
 #include "generated/version.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/hdf5_handle.hpp"
@@ -24,6 +26,13 @@ std::vector<double> flatten(const std::vector<dem::Vec3>& v) {
 }
 
 }  // namespace
+
+std::string impact_name(double v0) {
+  std::string s = fmt::format("{:g}", v0);
+  for (char& c : s)
+    if (c == '.') c = 'p';
+  return "impact-v" + s;
+}
 
 void write_impact(const std::string& path, const ImpactResult& r, const Scene& scene,
                   const ImpactFileInfo& info) {

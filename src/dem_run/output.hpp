@@ -16,6 +16,10 @@ struct ImpactFileInfo {
   double bed_height = 0.0, packing_fraction = 0.0;
 };
 
+// The file stem of the impact at v0: "impact-v" and v0 as %g with the point as p
+// (0.5 -> impact-v0p5).
+std::string impact_name(double v0);
+
 void write_impact(const std::string& path, const ImpactResult& r, const Scene& scene,
                   const ImpactFileInfo& info);
 // <stem>-particles-<k>.vtk and <stem>-contacts-<k>.vtk for each snapshot; returns the paths.

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "src/io/input_error.hpp"
 
@@ -203,6 +204,12 @@ std::vector<dem::Wall> Scene::walls() const {
 
 dem::MaterialTable Scene::material_table() const {
   return dem::MaterialTable(materials);
+}
+
+int Scene::thread_count(int requested) const {
+  if (requested > 0) return requested;
+  if (run.threads > 0) return run.threads;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 dem::EngineSettings Scene::engine_settings(double expected_speed, int threads) const {

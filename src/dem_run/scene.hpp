@@ -95,6 +95,8 @@ struct Scene {
   // The engine settings of a run of this scene (time step, steps per contact, threads, sleeping,
   // truncation rule) for the fastest expected speed; every engine built for a scene uses these.
   dem::EngineSettings engine_settings(double expected_speed, int threads) const;
+  // Threads for a run: `requested` when > 0, else run.threads, else every core.
+  int thread_count(int requested) const;
   // The fastest expected speed of an explicit-particle scene: twice the fastest particle, at
   // least 0.1 m/s.
   double particles_expected_speed() const;

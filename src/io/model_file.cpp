@@ -308,4 +308,38 @@ json model_to_json(const models::PonceletModel& model) {
           {"f", form_json(*model.f)}};
 }
 
+nlohmann::ordered_json covariance_to_json(const ParameterCovariance& covariance) {
+  const std::size_t p = covariance.names.size();
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < p; ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (std::size_t j = 0; j < p; ++j) row.push_back(covariance.at(i, j));
+    rows.push_back(std::move(row));
+  }
+  return {{"note",
+           "covariance of the fitted parameters (SI units; its diagonal is sigma squared, "
+           "widened like sigma for correlated residuals): predict_depth --uncertainty "
+           "propagates it"},
+          {"parameters", covariance.names},
+          {"matrix", rows}};
+}
+
+nlohmann::ordered_json form_error_to_json(const models::FormError& error) {
+  return {{"note",
+           "the out-of-sample error of the model's form: each of the traces left out of the fit "
+           "in turn and predicted; rms of |predicted / measured - 1| (relative). predict_depth "
+           "--uncertainty gives it as depth_form_sigma and t_stop_form_sigma"},
+          {"depth_relative", error.depth},
+          {"t_stop_relative", error.t_stop},
+          {"traces", error.traces}};
+}
+
+nlohmann::ordered_json document_to_json(const ModelDocument& document) {
+  nlohmann::ordered_json out;
+  out["model"] = model_to_json(document.model);
+  if (document.covariance) out["covariance"] = covariance_to_json(*document.covariance);
+  if (document.form_error) out["form_error"] = form_error_to_json(*document.form_error);
+  return out;
+}
+
 }  // namespace gi::io

@@ -47,5 +47,11 @@ ModelDocument read_model_document(const std::filesystem::path& path);
 
 // {"mass": ..., "g": ..., "h": {...}, "f": {...}}: the value of the "model" key.
 nlohmann::json model_to_json(const models::PonceletModel& model);
+// The values of the "covariance" and "form_error" keys, as parse_covariance and
+// parse_form_error read them.
+nlohmann::ordered_json covariance_to_json(const ParameterCovariance& covariance);
+nlohmann::ordered_json form_error_to_json(const models::FormError& error);
+// The whole document: "model", and "covariance" and "form_error" when it has them.
+nlohmann::ordered_json document_to_json(const ModelDocument& document);
 
 }  // namespace gi::io

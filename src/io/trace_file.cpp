@@ -181,6 +181,13 @@ fitting::Trace read_trace_hdf5(const std::string& path, const TraceReadOptions& 
   return trace;
 }
 
+void check_trace_arrays(fitting::Trace& trace, const std::string& source, bool have_v0,
+                        const TraceReadOptions& options) {
+  if (trace.size() == 0) throw InputError(source, "t", "", "no samples");
+  finish(trace, source, options, have_v0,
+         [](std::size_t row) { return "row " + std::to_string(row); });
+}
+
 fitting::Trace read_trace(const std::string& path, const TraceReadOptions& options) {
   if (!std::filesystem::exists(path)) throw InputError(path, "", "", "no such file");
   std::ifstream in(path, std::ios::binary);

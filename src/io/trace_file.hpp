@@ -27,6 +27,11 @@ fitting::Trace read_trace(const std::string& path, const TraceReadOptions& optio
 fitting::Trace read_trace_csv(const std::string& path, const TraceReadOptions& options = {});
 fitting::Trace read_trace_hdf5(const std::string& path, const TraceReadOptions& options = {});
 
+// A trace made in memory (the Python module's arrays): v0 filled as the readers fill it when
+// not given (have_v0 false), then checked as a file's is; InputError names `source` and the row.
+void check_trace_arrays(fitting::Trace& trace, const std::string& source, bool have_v0,
+                        const TraceReadOptions& options = {});
+
 // Both writers replace the file atomically (complete or absent).
 void write_trace_hdf5(const std::string& path, const fitting::Trace& trace);
 void write_trace_csv(const std::string& path, const fitting::Trace& trace);

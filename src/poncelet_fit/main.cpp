@@ -87,11 +87,7 @@ int run(const Arguments& a, const std::vector<std::string>& command) {
   if (!a.output.empty()) gi::io::check_output_file(a.output, "-o");
   if (!a.plot_dir.empty()) gi::io::make_output_directory(a.plot_dir, "--plot");
 
-  // The most parameters any candidate has: a trace needs more rows than that.
-  std::size_t most = 0;
-  for (auto h : gi::models::velocity_drag_forms())
-    for (auto f : gi::models::depth_resistance_forms())
-      most = std::max(most, gi::fitting::ModelFamily(std::string(h), std::string(f)).size());
+  const std::size_t most = gi::fitting::largest_family_size();
   std::vector<gi::fitting::Trace> traces;
   for (const auto& path : a.traces)
     traces.push_back(

@@ -110,20 +110,10 @@ namespace {
 nlohmann::ordered_json covariance_json(const fitting::CandidateFit& fit) {
   const std::size_t p = fit.parameters.size();
   if (fit.covariance.size() != p * p || p == 0) return nullptr;
-  nlohmann::ordered_json names = nlohmann::ordered_json::array(),
-                         rows = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < p; ++i) {
-    names.push_back(fit.parameters[i].spec.name);
-    nlohmann::ordered_json row = nlohmann::ordered_json::array();
-    for (std::size_t j = 0; j < p; ++j) row.push_back(fit.covariance[i * p + j]);
-    rows.push_back(std::move(row));
-  }
-  return {{"note",
-           "covariance of the fitted parameters (SI units; its diagonal is sigma squared, "
-           "widened like sigma for correlated residuals): predict_depth --uncertainty "
-           "propagates it"},
-          {"parameters", names},
-          {"matrix", rows}};
+  models::ParameterCovariance c;
+  for (const auto& q : fit.parameters) c.names.push_back(q.spec.name);
+  c.matrix = fit.covariance;
+  return io::covariance_to_json(c);
 }
 }  // namespace
 
@@ -186,15 +176,7 @@ nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fi
       "'candidates'.";
   doc["model"] = io::model_to_json(best.model(traces.front()));
   if (auto cov = covariance_json(best); !cov.is_null()) doc["covariance"] = std::move(cov);
-  if (run.form_error)
-    doc["form_error"] = {
-        {"note",
-         "the out-of-sample error of the model's form: each of the traces left out of the fit "
-         "in turn and predicted; rms of |predicted / measured - 1| (relative). predict_depth "
-         "--uncertainty gives it as depth_form_sigma and t_stop_form_sigma"},
-        {"depth_relative", run.form_error->depth},
-        {"t_stop_relative", run.form_error->t_stop},
-        {"traces", run.form_error->traces}};
+  if (run.form_error) doc["form_error"] = io::form_error_to_json(*run.form_error);
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const auto& t : traces)
     inputs.push_back({{"file", t.source},

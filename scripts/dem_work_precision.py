@@ -1,0 +1,315 @@
+#!/usr/bin/python3
+"""dem_run's run time against its error on the paper's impacts: the work-precision diagram.
+
+    dem_work_precision.py run --bed BED [--impacts LIST] [--settings LIST] [--runs N] [--parallel N]
+    dem_work_precision.py report [--figure FILE] [--table FILE]
+
+A setting is a set of scene overrides that cheapen an impact (softer grains in the impact, fewer
+steps per Hertz contact, the adaptive step, a shorter tail after the halt); SETTINGS below lists
+them. One impact is one draw of a chaotic process (a 1e-6 change of the step moves the depth by
+~0.4 %), so each setting is run N times at v0 x (1 + k 1e-6), k = 0..N-1, and its error is the
+mean and spread over those draws, shown beside the spread of the reference's own draws.
+
+`run` keeps one small JSON summary per impact and setting and draw in data/reference/work-precision
+(depth, t_stop, steps, wall and CPU seconds of the one-thread dem_run process, z(t) every 0.1 ms),
+skips a draw whose summary exists, and runs the rest, --parallel processes of one thread each
+(independent impacts scale better than threads inside one); an impact cut short continues from its
+checkpoint when run again. `report` reads the summaries and writes the table (Markdown) and the
+figure: error against CPU time, one point per setting, error bars the spread over its draws.
+Uses Debian's python3-h5py, python3-numpy, python3-matplotlib.
+"""
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(ROOT, "data", "reference", "work-precision")
+E_GLASS = 6.47e10  # Pa: the paper's glass (data/scenes/paper-D10.toml)
+GRID = 1e-4  # s: z(t) kept every 0.1 ms
+
+# The impacts of the diagram: (scene, v0).
+IMPACTS = {"D10-v5": ("paper-D10", 5.0), "D10-v1": ("paper-D10", 1.0), "D5-v10": ("paper-D5", 10.0)}
+
+
+def setting(softening=1.0, steps_per_contact=None, adaptive=False, after_halt=None):
+    sets = []
+    if softening != 1.0:
+        sets.append(f"materials.glass.youngs_modulus={E_GLASS / softening!r}")
+    if steps_per_contact is not None:
+        sets.append(f"run.steps_per_contact={steps_per_contact}")
+    if adaptive:
+        sets.append('run.dt="adaptive"')
+    if after_halt is not None:
+        sets.append(f"run.after_halt={after_halt!r}")
+    return sets
+
+
+# name: (scene overrides, description). "careful" is the reference: real E, half the automatic
+# step, the scene's tail (run.after_halt = 5 ms). The shortcuts end 2 ms after a halt (an impact
+# that halts ends "halted" with t_stop at the halt, so the tail changes the cost, not t_stop).
+SETTINGS = {
+    "careful": (setting(steps_per_contact=100), "real E, 100 steps per contact (dt / 2)"),
+    "real-s50": (setting(after_halt=2e-3), "real E, 50 steps per contact (the default step)"),
+    "real-s20": (setting(1, 20, after_halt=2e-3), "real E, 20 steps per contact"),
+    "real-adaptive": (setting(adaptive=True, after_halt=2e-3), "real E, the adaptive step"),
+    "E3-s20": (setting(3, 20, after_halt=2e-3), "E / 3, 20 steps per contact"),
+    "E10-s20": (setting(10, 20, after_halt=2e-3), "E / 10, 20 steps per contact"),
+    "E10-s10": (setting(10, 10, after_halt=2e-3), "E / 10, 10 steps per contact"),
+    "E30-s20": (setting(30, 20, after_halt=2e-3), "E / 30, 20 steps per contact"),
+    "E30-s10": (setting(30, 10, after_halt=2e-3), "E / 30, 10 steps per contact"),
+    "E10-s20-tail5": (setting(10, 20), "E / 10, 20 steps per contact, 5 ms after a halt"),
+}
+REFERENCE = "careful"
+
+
+def summary_path(impact, name, k):
+    return os.path.join(DATA, impact, f"{name}-k{k}.json")
+
+
+def attr(f, key):
+    v = f.attrs[key]
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.ndarray):
+        return v.item() if v.size == 1 else v.tolist()
+    return v.item() if hasattr(v, "item") else v
+
+
+def summarise(h5_path, impact, name, k, cpu_seconds):
+    with h5py.File(h5_path, "r") as f:
+        t, z = f["trace/t"][:], f["trace/z"][:]
+        grid = np.arange(0.0, t[-1], GRID)
+        s = {key: attr(f, key) for key in ("v0", "depth", "t_stop", "ended", "dt", "dt_mode",
+                                             "steps", "wall_seconds", "particles", "code_version")}
+    s.update(impact=impact, setting=name, k=k, overrides=SETTINGS[name][0], cpu_seconds=cpu_seconds,
+             z_grid=GRID, z=[round(float(x), 9) for x in np.interp(grid, t, z)])
+    return s
+
+
+def write_summary(s):
+    path = summary_path(s["impact"], s["setting"], s["k"])
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path + ".tmp", "w") as f:
+        json.dump(s, f, separators=(",", ":"))
+    os.replace(path + ".tmp", path)
+
+
+def import_trace(args):
+    """A run made before (a block-mean CSV with '# key=value' lines, as data/reference/paper
+    keeps them) as draw k of a setting; its CPU time is not known (only its wall time)."""
+    meta, rows = {}, []
+    with open(args.csv) as f:
+        for line in f:
+            if line.startswith("#"):
+                key, _, value = line[1:].strip().partition("=")
+                meta[key] = value
+            elif line[0].isdigit():
+                rows.append([float(x) for x in line.split(",")[:2]])
+    t, z = np.array([[0.0, 0.0]] + rows).T  # z = 0 at first contact
+    grid = np.arange(0.0, t[-1], GRID)
+    write_summary({"impact": args.impact, "setting": args.setting, "k": args.k,
+                   "overrides": SETTINGS[args.setting][0], "v0": float(meta["v0"]),
+                   "depth": float(meta["depth"]), "t_stop": float(meta["t_stop"]),
+                   "ended": meta.get("ended"), "wall_seconds": float(meta["wall_seconds"]),
+                   "cpu_seconds": None, "source": os.path.relpath(args.csv, ROOT),
+                   "z_grid": GRID, "z": [round(float(x), 9) for x in np.interp(grid, t, z)]})
+
+
+def run_one(bed, impact, name, k, work, log):
+    scene, v0 = IMPACTS[impact]
+    out = os.path.join(work, impact, f"{name}-k{k}")
+    os.makedirs(out, exist_ok=True)
+    speed = v0 * (1.0 + 1e-6 * k)
+    cmd = [os.path.join(ROOT, "build", "bin", "dem_run"), scene, "--bed", bed, "-o", out, "-j", "1",
+           "--speeds", repr(speed), "--resume", "--checkpoint-every", "300", "--log-every", "60"]
+    for s in SETTINGS[name][0]:
+        cmd += ["--set", s]
+    with open(os.path.join(out, "dem_run.log"), "a") as err:
+        p = subprocess.Popen(cmd, stdout=err, stderr=err)
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+    if p.returncode != 0:
+        log(f"{impact} {name} k={k}: dem_run exit {p.returncode} (see {out}/dem_run.log)")
+        return
+    files = glob.glob(os.path.join(out, "impact-v*.h5"))
+    s = summarise(files[0], impact, name, k, usage.ru_utime + usage.ru_stime)
+    write_summary(s)
+    log(f"{impact} {name} k={k}: depth {1e3 * s['depth']:.3f} mm, t_stop {1e3 * s['t_stop']:.2f} ms,"
+        f" {s['cpu_seconds'] / 60:.1f} CPU min")
+
+
+def run(args):
+    todo = [(i, n, k) for i in args.impacts for n in args.settings for k in range(args.runs)
+            if not os.path.exists(summary_path(i, n, k))]
+    lock = threading.Lock()
+
+    def log(msg):
+        with lock:
+            print(f"{time.strftime('%H:%M:%S')} {msg}", flush=True)
+
+    log(f"{len(todo)} impacts to run, {args.parallel} at a time, one thread each")
+
+    def worker():
+        while True:
+            with lock:
+                if not todo:
+                    return
+                job = todo.pop(0)
+            run_one(args.bed, *job, args.work, log)
+
+    threads = [threading.Thread(target=worker) for _ in range(args.parallel)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
+def load():
+    runs = {}
+    for path in sorted(glob.glob(os.path.join(DATA, "*", "*.json"))):
+        with open(path) as f:
+            s = json.load(f)
+        runs.setdefault(s["impact"], {}).setdefault(s["setting"], []).append(s)
+    return runs
+
+
+def z_error(s, z_ref, depth_ref):
+    n = min(len(s["z"]), len(z_ref))
+    return float(np.max(np.abs(np.asarray(s["z"][:n]) - z_ref[:n]))) / depth_ref
+
+
+def ensemble(draws, ref, z_ref):
+    """Relative errors (mean, spread) of depth, t_stop, max |z(t) - z_ref(t)| against the
+    reference's means; the spread is the sample standard deviation (0 for a single draw)."""
+    d_ref = np.mean([r["depth"] for r in ref])
+    t_ref = np.mean([r["t_stop"] for r in ref])
+
+    def ms(x):
+        x = np.asarray(x)
+        return float(x.mean()), float(x.std(ddof=1)) if len(x) > 1 else 0.0
+
+    def known(key):  # a run imported from before has no CPU time or step count on record
+        x = [s.get(key) for s in draws]
+        return ms(x) if None not in x else None
+
+    return {"n": len(draws),
+            "depth": ms([s["depth"] / d_ref - 1.0 for s in draws]),
+            "t_stop": ms([s["t_stop"] / t_ref - 1.0 for s in draws]),
+            "z": ms([z_error(s, z_ref, d_ref) for s in draws]),
+            "cpu": known("cpu_seconds"), "wall": known("wall_seconds"), "steps": known("steps")}
+
+
+def report(args):
+    runs = load()
+    lines = []
+    points = {}
+    for impact in IMPACTS:
+        if impact not in runs or REFERENCE not in runs[impact]:
+            lines.append(f"\n{impact}: no reference draws yet.\n")
+            continue
+        ref = runs[impact][REFERENCE]
+        n = min(len(r["z"]) for r in ref)
+        z_ref = np.mean([r["z"][:n] for r in ref], axis=0)
+        scene, v0 = IMPACTS[impact]
+        lines += [f"\n### {scene} at {v0:g} m/s\n",
+                  f"Reference: {SETTINGS[REFERENCE][1]}, {len(ref)} draw(s), depth "
+                  f"{1e3 * np.mean([r['depth'] for r in ref]):.3f} mm, t_stop "
+                  f"{1e3 * np.mean([r['t_stop'] for r in ref]):.2f} ms.\n",
+                  "| setting | draws | CPU min per impact | wall min | steps | depth error, mean ± "
+                  "spread (%) | t_stop error (%) | max z(t) error (% of depth) |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for name in SETTINGS:
+            if name not in runs[impact]:
+                continue
+            e = ensemble(runs[impact][name], ref, z_ref)
+            points.setdefault(impact, []).append((name, e))
+            def cell(x, scale, spec):
+                return "–" if x is None else format(x[0] * scale, spec)
+
+            lines.append(f"| {SETTINGS[name][1]} | {e['n']} | {cell(e['cpu'], 1 / 60, '.1f')} | "
+                         f"{cell(e['wall'], 1 / 60, '.1f')} | {cell(e['steps'], 1, '.0f')} | "
+                         f"{100 * e['depth'][0]:+.2f} ± {100 * e['depth'][1]:.2f}"
+                         f" | {100 * e['t_stop'][0]:+.2f} ± {100 * e['t_stop'][1]:.2f} | "
+                         f"{100 * e['z'][0]:.2f} ± {100 * e['z'][1]:.2f} |")
+    text = "\n".join(lines).lstrip("\n") + "\n"
+    if args.table:
+        with open(args.table, "w") as f:
+            f.write(text)
+    print(text, end="")
+    if args.figure and points:
+        figure(points, args.figure)
+
+
+def figure(points, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(len(points), 2, figsize=(10, 3.6 * len(points)), squeeze=False)
+    for row, (impact, pts) in zip(axes, points.items()):
+        for ax, key, label in ((row[0], "depth", "depth"), (row[1], "t_stop", "t_stop")):
+            for name, e in pts:
+                if e["cpu"] is None:
+                    continue
+                mean, spread = e[key]
+                ax.errorbar(e["cpu"][0] / 60, 100 * abs(mean) + 1e-3, yerr=100 * spread, fmt="o",
+                            capsize=3, label=name)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("CPU minutes per impact (one thread)")
+            ax.set_ylabel(f"|mean {label} error| (%)")
+            ax.set_title(f"{impact}: {label}")
+            ax.grid(True, which="both", alpha=0.3)
+        row[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    fig.tight_layout()
+    fig.savefig(path)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run the draws that have no summary yet")
+    r.add_argument("--bed", required=True, help="the paper bed (results/paper/bed/bed.h5)")
+    r.add_argument("--impacts", type=lambda s: s.split(","), default=list(IMPACTS),
+                   help=f"comma-separated, of {','.join(IMPACTS)}")
+    r.add_argument("--settings", type=lambda s: s.split(","), default=list(SETTINGS),
+                   help=f"comma-separated, of {','.join(SETTINGS)}")
+    r.add_argument("--runs", type=int, default=3, help="draws per setting (default 3)")
+    r.add_argument("--parallel", type=int, default=os.cpu_count(), help="processes at once")
+    r.add_argument("--work", default=os.path.join(ROOT, "results", "work-precision"),
+                   help="where the HDF5 outputs and checkpoints go")
+    i = sub.add_parser("import", help="a run made before, from its block-mean CSV")
+    i.add_argument("csv")
+    i.add_argument("--impact", required=True, choices=list(IMPACTS))
+    i.add_argument("--setting", required=True, choices=list(SETTINGS))
+    i.add_argument("--k", type=int, default=0, help="its draw (0: v0 unperturbed)")
+    q = sub.add_parser("report", help="the table and the figure from the summaries")
+    q.add_argument("--table", help="also write the Markdown table here")
+    q.add_argument("--figure", help="write the figure here (.svg or .png)")
+    args = p.parse_args()
+    if args.command == "run":
+        for name in args.settings:
+            if name not in SETTINGS:
+                sys.exit(f"dem_work_precision.py: unknown setting {name!r}; expected one of "
+                         f"{', '.join(SETTINGS)}")
+        for name in args.impacts:
+            if name not in IMPACTS:
+                sys.exit(f"dem_work_precision.py: unknown impact {name!r}; expected one of "
+                         f"{', '.join(IMPACTS)}")
+        run(args)
+    elif args.command == "import":
+        import_trace(args)
+    else:
+        report(args)
+
+
+if __name__ == "__main__":
+    main()
