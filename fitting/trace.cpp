@@ -34,6 +34,9 @@ std::vector<TraceProblem> check_trace(const Trace& trace, std::size_t min_rows) 
     out.push_back({0, "v0", trace.v0, "the impact speed, > 0 and " + describe(kSpeedRange, "m/s")});
   if (!kGravityRange.contains(trace.gravity))
     out.push_back({0, "g", trace.gravity, "gravity " + describe(kGravityRange, "m/s^2")});
+  if (!(trace.diameter >= 0.0 && trace.diameter <= 1e3))
+    out.push_back(
+        {0, "diameter", trace.diameter, "the projectile diameter, in (0, 1e3] m, or absent"});
   const std::size_t n = trace.t.size();
   if (trace.z.size() != n) out.push_back({0, "z", double(trace.z.size()), "as many values as t"});
   if (trace.has_speed() && trace.v.size() != n)
@@ -109,6 +112,7 @@ Trace select(const Trace& trace, std::size_t count, Pick&& pick) {
   out.mass = trace.mass;
   out.v0 = trace.v0;
   out.gravity = trace.gravity;
+  out.diameter = trace.diameter;
   auto take = [&](const std::vector<double>& from, std::vector<double>& to) {
     if (from.empty()) return;
     to.resize(count);

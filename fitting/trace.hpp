@@ -14,6 +14,7 @@ struct Trace {
   double mass = 0.0;               // projectile mass, kg
   double v0 = 0.0;                 // impact speed at z = 0, m/s
   double gravity = 9.81;           // m/s^2
+  double diameter = 0.0;           // projectile diameter, m (0: not given; scaling laws need it)
   std::vector<double> t, z, v, F;  // v and F may be empty
 
   bool has_speed() const { return !v.empty(); }

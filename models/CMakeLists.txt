@@ -16,6 +16,7 @@ add_library(gi_models
   cvode_vector2.cpp
   closed_forms.cpp
   uehara_law.cpp
+  scaling_law.cpp
 )
 add_library(gi::models ALIAS gi_models)
 target_include_directories(gi_models PUBLIC ${PROJECT_SOURCE_DIR})

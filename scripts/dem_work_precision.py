@@ -57,6 +57,7 @@ def setting(softening=1.0, steps_per_contact=None, adaptive=False, after_halt=No
 # that halts ends "halted" with t_stop at the halt, so the tail changes the cost, not t_stop).
 SETTINGS = {
     "careful": (setting(steps_per_contact=100), "real E, 100 steps per contact (dt / 2)"),
+    "study": (setting(), "real E, 50 steps per contact, 5 ms after a halt (the committed study's run)"),
     "real-s50": (setting(after_halt=2e-3), "real E, 50 steps per contact (the default step)"),
     "real-s20": (setting(1, 20, after_halt=2e-3), "real E, 20 steps per contact"),
     "real-adaptive": (setting(adaptive=True, after_halt=2e-3), "real E, the adaptive step"),
@@ -67,7 +68,7 @@ SETTINGS = {
     "E30-s10": (setting(30, 10, after_halt=2e-3), "E / 30, 10 steps per contact"),
     "E10-s20-tail5": (setting(10, 20), "E / 10, 20 steps per contact, 5 ms after a halt"),
 }
-REFERENCE = "careful"
+REFERENCES = ("careful", "study")  # the first an impact has: the careful run, else the study's
 
 
 def summary_path(impact, name, k):
@@ -212,15 +213,16 @@ def report(args):
     lines = []
     points = {}
     for impact in IMPACTS:
-        if impact not in runs or REFERENCE not in runs[impact]:
+        reference = next((r for r in REFERENCES if r in runs.get(impact, {})), None)
+        if reference is None:
             lines.append(f"\n{impact}: no reference draws yet.\n")
             continue
-        ref = runs[impact][REFERENCE]
+        ref = runs[impact][reference]
         n = min(len(r["z"]) for r in ref)
         z_ref = np.mean([r["z"][:n] for r in ref], axis=0)
         scene, v0 = IMPACTS[impact]
         lines += [f"\n### {scene} at {v0:g} m/s\n",
-                  f"Reference: {SETTINGS[REFERENCE][1]}, {len(ref)} draw(s), depth "
+                  f"Reference: {SETTINGS[reference][1]}, {len(ref)} draw(s), depth "
                   f"{1e3 * np.mean([r['depth'] for r in ref]):.3f} mm, t_stop "
                   f"{1e3 * np.mean([r['t_stop'] for r in ref]):.2f} ms.\n",
                   "| setting | draws | CPU min per impact | wall min | steps | depth error, mean ± "

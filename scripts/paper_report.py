@@ -992,6 +992,121 @@ def holdout_table(out_dir, group, label, summary, lines):
     return forms[best]
 
 
+TRANSFER_LAWS = ("katsuragi-durian", "uehara")  # reproduce-paper's predict part runs each
+
+
+def transfer_table(out_dir, groups, summary, lines):
+    """Each size's calibration carried to the other size by each scaling law (reproduce-paper:
+    fit/SRC-to-DST-LAW.csv from predict_depth --to-diameter), against the DEM there."""
+    for src, dst in (("D10", "D5"), ("D5", "D10")):
+        dem = {i["v0"]: i for i in groups[dst]}
+        rows = {}
+        for law in TRANSFER_LAWS:
+            path = os.path.join(out_dir, "fit", f"{src}-to-{dst}-{law}.csv")
+            if os.path.exists(path):
+                with open(path) as fh:
+                    rows[law] = {float(r["v0"]): r for r in csv.DictReader(fh)}
+        if not rows or not dem:
+            continue
+        laws = [law for law in TRANSFER_LAWS if law in rows]
+        lines += [f"Transfer {src} → {dst}: the {src} calibration carried to the {dst} ball by each "
+                  "scaling law (`predict_depth --to-diameter`, models/scaling_law.hpp), against "
+                  f"the DEM's {dst} impacts (Δ: predicted / DEM − 1; t_stop against the halt).\n",
+                  "| v0 (m/s) | DEM depth (mm) | " + " | ".join(f"Δ depth, {law}" for law in laws)
+                  + " | DEM t_stop (ms) | " + " | ".join(f"Δ t_stop, {law}" for law in laws) + " |",
+                  "| --- | --- |" + " --- |" * len(laws) + " --- |" + " --- |" * len(laws)]
+        errors = {law: ([], []) for law in laws}
+        for v0 in sorted(dem):
+            i = dem[v0]
+            dd, dt = [], []
+            for law in laws:
+                r = rows[law].get(v0)
+                ok = r is not None and r["end"] == "stopped"
+                d = float(r["depth"]) / i["depth"] - 1 if ok else None
+                t = float(r["t_stop"]) / i["t_halt"] - 1 if ok and i["t_halt"] else None
+                dd.append("–" if d is None else f"{d:+.0%}")
+                dt.append("–" if t is None else f"{t:+.0%}")
+                if d is not None:
+                    errors[law][0].append(abs(d))
+                if t is not None:
+                    errors[law][1].append(abs(t))
+            dem_t = f"{i['t_halt'] * 1e3:.1f}" if i["t_halt"] else "–"
+            floor = " (floor)" if i.get("at_floor") else ""
+            lines.append(f"| {v0:g}{floor} | {i['depth'] * 1e3:.1f} | " + " | ".join(dd)
+                         + f" | {dem_t} | " + " | ".join(dt) + " |")
+        means = []
+        for law in laws:
+            d, t = errors[law]
+            entry = {"mean_depth_error": float(np.mean(d)) if d else None,
+                     "max_depth_error": float(np.max(d)) if d else None,
+                     "mean_t_stop_error": float(np.mean(t)) if t else None}
+            summary.setdefault("transfer", {}).setdefault(f"{src}->{dst}", {})[law] = entry
+            if d:
+                means.append(f"{law} {np.mean(d):.0%} (largest {np.max(d):.0%})"
+                             + (f", t_stop {np.mean(t):.0%}" if t else ""))
+        lines += ["", "Mean |Δ depth| (floor-limited impacts included): " + "; ".join(means) + ".\n"]
+    # Where a law goes wrong: the D10 calibration as the law carries it against the D5 fit.
+    try:
+        with open(os.path.join(out_dir, "fit", "D10-to-D5-katsuragi-durian.json")) as fh:
+            carried = json.load(fh)["model"]
+        with open(os.path.join(out_dir, "fit", "D5-model.json")) as fh:
+            fitted = json.load(fh)["model"]
+    except (OSError, KeyError, ValueError):
+        return
+    same = all(carried[k]["form"] == fitted[k]["form"] for k in ("h", "f"))
+    if not same:
+        return
+    lines += ["The parameters: the D10 calibration as Katsuragi–Durian carries it to the D5 ball, "
+              "against the D5 calibration (a ratio of 1 would be a law that holds):\n",
+              "| parameter | D10 carried | D5 fitted | D5 / carried |", "| --- | --- | --- | --- |"]
+    for k in ("h", "f"):
+        for name, value in carried[k].items():
+            if name != "form" and value:
+                lines.append(f"| {k}.{name} | {value:.4g} | {fitted[k][name]:.4g} | "
+                             f"{fitted[k][name] / value:.2f} |")
+    lines.append("\nWhere the last column is far from 1, the law's scaling of that parameter with D does "
+                 "not hold between these two balls (5 and 10 grain diameters), and the transfer "
+                 "errors above follow from it: no law here transfers within the form's own error. "
+                 "The fitted law (`--law fitted`, per-parameter exponents from calibrations at two "
+                 "or more sizes) reproduces these two sizes by construction; it is judged on sizes "
+                 "it did not see.\n")
+
+
+def compare_study(ref_dir, groups, summary, lines):
+    """Each impact against the committed study's (DIR/traces/LABEL-vV.csv headers): the shortcut's
+    error over the sweep."""
+    rows, dd, dt = [], [], []
+    for label, group in groups.items():
+        for i in sorted(group, key=lambda i: i["v0"]):
+            name = f"{i['v0']:g}".replace(".", "p")
+            path = os.path.join(ref_dir, "traces", f"{label}-v{name}.csv")
+            if not os.path.exists(path):
+                continue
+            meta, _ = read_commented_csv(path)
+            d, t = float(meta["depth"]), float(meta["t_stop"])
+            rows.append((label, i, d, t))
+            dd.append(i["depth"] / d - 1)
+            dt.append(i["t_stop"] / t - 1)
+    if not rows:
+        return
+    lines += [f"## Against the committed study ({ref_dir})\n",
+              "| D | v0 (m/s) | depth (mm) | study (mm) | Δ depth | t_stop (ms) | study (ms) | Δ t_stop |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for (label, i, d, t), a, b in zip(rows, dd, dt):
+        lines.append(f"| {label} | {i['v0']:g} | {i['depth'] * 1e3:.2f} | {d * 1e3:.2f} | {a:+.2%} | "
+                     f"{i['t_stop'] * 1e3:.1f} | {t * 1e3:.1f} | {b:+.1%} |")
+    worst = max(range(len(dd)), key=lambda k: abs(dd[k]))
+    summary["compare"] = {"impacts": len(dd), "mean_abs_depth": float(np.mean(np.abs(dd))),
+                          "max_abs_depth": float(np.max(np.abs(dd))),
+                          "mean_abs_t_stop": float(np.mean(np.abs(dt))),
+                          "max_abs_t_stop": float(np.max(np.abs(dt)))}
+    lines += ["", f"Over {len(dd)} impacts: mean |Δ depth| {np.mean(np.abs(dd)):.2%}, largest "
+              f"{abs(dd[worst]):.2%} ({rows[worst][0]} at {rows[worst][1]['v0']:g} m/s); mean "
+              f"|Δ t_stop| {np.mean(np.abs(dt)):.1%}, largest {np.max(np.abs(dt)):.1%}. One impact is "
+              "one draw of a chaotic process: two runs a part in a million apart differ by ~0.4 % "
+              "in depth here (docs/benchmarks.md).\n"]
+
+
 def predictions(out_dir, group, label, summary, lines):
     path = os.path.join(out_dir, "fit", f"{label}-predicted.csv")
     if not os.path.exists(path) or not group:
@@ -1054,6 +1169,9 @@ def main():
     ap.add_argument("--planned", action="append", default=[], metavar="LABEL=V,V,...",
                     help="the speeds (m/s) the study runs for LABEL (D10 or D5); the report names "
                          "those not run yet (reproduce-paper passes its lists)")
+    ap.add_argument("--compare", metavar="DIR",
+                    help="compare every impact's depth and t_stop with the committed study in DIR "
+                         "(its traces' headers), e.g. a --fast run against data/reference/paper")
     ap.add_argument("--traces-only", action="store_true",
                     help="only write the block-mean traces of OUT's HDF5 impacts into --reference "
                          "(what reproduce-paper fits), then stop")
@@ -1116,6 +1234,7 @@ def main():
                     + ", Fig. 3): there the floor's resistance enters the fitted h and f at depth, "
                     "and no Poncelet form has a floor.\n")
         predictions(out, group, label, summary, lines)
+    transfer_table(out, {"D10": d10, "D5": d5}, summary, lines)
     if VERDICTS:
         table = ["## Where this run agrees with the paper and where it does not\n",
                  "| the paper | this run | criterion | verdict | a difference is |",
@@ -1138,6 +1257,8 @@ def main():
         lines[2:2] = table
     summary["verdicts"] = [{"paper": p, "ours": o, "criterion": c, "verdict": v, "kind": k}
                            for p, o, c, v, k in VERDICTS]
+    if a.compare:
+        compare_study(a.compare, {"D10": d10, "D5": d5}, summary, lines)
     sources = [os.path.join(out, "timings.csv")]
     if a.reference:  # earlier runs' parts first
         sources.insert(0, os.path.join(a.reference, "timings.csv"))
@@ -1147,6 +1268,15 @@ def main():
                   "| part | item | seconds | finished |", "| --- | --- | --- | --- |"]
         lines += [f"| {r['part']} | {r['item']} | {r['seconds']} | {r['finished']} |" for r in rows]
         lines.append("")
+        if not a.reference:  # one run: from its first part's start to its last part's end
+            import datetime
+            def at(r):
+                return datetime.datetime.strptime(r["finished"], "%Y-%m-%dT%H:%M:%SZ").timestamp()
+            start = min(at(r) - float(r["seconds"]) for r in rows)
+            span = max(at(r) for r in rows) - start
+            summary["wall_seconds"] = span
+            lines.append(f"The whole run: {span / 60:.0f} min of wall time, from its first part's "
+                         "start to its last part's end (impacts side by side overlap).\n")
     summary["impacts"] = [{"D": i["diameter"], "v0": i["v0"], "depth": i["depth"],
                            "t_stop": i["t_stop"], "ended": i["ended"], "t_halt": i["t_halt"],
                            "floor_clearance": i["clearance"], "at_floor": i["at_floor"],

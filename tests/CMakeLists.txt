@@ -20,6 +20,7 @@ add_executable(models_test
   models/closed_forms_test.cpp
   models/solver_agreement_test.cpp
   models/stress_test.cpp
+  models/scaling_law_test.cpp
 )
 target_link_libraries(models_test PRIVATE gi::models gi_warnings GTest::gtest_main)
 gtest_discover_tests(models_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)

@@ -37,6 +37,7 @@ using gi::io::InputError;
 struct Arguments {
   std::string scene = "small";
   std::vector<std::string> overrides;
+  std::string profile;
   std::string bed;
   std::string output;
   std::vector<double> speeds;
@@ -272,7 +273,11 @@ int run(const Arguments& a) {
                      "expected a time >= 0 after first contact (s; 0: none)");
   if (a.engine != "dem" && a.engine != "lammps")
     throw InputError("--engine", "", a.engine, "expected dem or lammps");
-  const Scene scene = load_scene(a.scene, a.overrides);
+  const Scene scene = load_scene(a.scene, a.overrides, a.profile);
+  if (!scene.profile.empty() && !a.quiet)
+    for (const auto& p : run_profiles())
+      if (p.name == scene.profile)
+        std::cerr << "dem_run: profile " << p.name << ": " << p.description << '\n';
   if (!a.speeds.empty()) check_speeds(a.speeds);  // the scene's own speeds: parse_scene
   const int threads = scene.thread_count(a.threads);
   const bool chatty = !a.quiet && isatty(STDERR_FILENO);
@@ -476,6 +481,19 @@ int main(int argc, char** argv) {
                  "threads (default: the scene's run.threads, else all cores)");
   app.add_flag("--prepare-only", a.prepare_only, "prepare (or import) the bed, write it, and stop");
   app.add_flag("--list", a.list, "list the preset scenes and exit");
+  std::string profiles;
+  for (const auto& p : run_profiles())
+    profiles += fmt::format("{}{}: {} (", profiles.empty() ? "" : "; ", p.name, p.description) +
+                [&] {
+                  std::string s;
+                  for (const auto& o : p.overrides) s += (s.empty() ? "" : " ") + o;
+                  return s;
+                }() +
+                ")";
+  app.add_option("--profile", a.profile,
+                 "a named shortcut for the impacts, its keys set before --set; recorded in every "
+                 "impact file (attribute profile). " +
+                     profiles);
   app.add_option("--checkpoint-every", a.checkpoint_every,
                  "write DIR/impact-v<v0>.checkpoint every this many wall-clock seconds (0: never)")
       ->capture_default_str();

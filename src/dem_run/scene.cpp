@@ -206,6 +206,21 @@ dem::MaterialTable Scene::material_table() const {
   return dem::MaterialTable(materials);
 }
 
+dem::MaterialTable Scene::impact_material_table() const {
+  auto soft = materials;
+  for (auto& m : soft) m.youngs_modulus /= run.softening;
+  return dem::MaterialTable(soft);
+}
+
+const std::vector<RunProfile>& run_profiles() {
+  static const std::vector<RunProfile> profiles = {
+      {"fast",
+       "E / 30 in the impact, 10 steps per contact, 2 ms after a halt (the paper-D10 impact at "
+       "5 m/s: 6.9 CPU min against ~3 h for the careful run; docs/benchmarks.md)",
+       {"run.softening=30", "run.steps_per_contact=10", "run.after_halt=2e-3"}}};
+  return profiles;
+}
+
 int Scene::thread_count(int requested) const {
   if (requested > 0) return requested;
   if (run.threads > 0) return run.threads;
@@ -434,10 +449,11 @@ Scene parse_scene(const std::string& text, const std::string& source,
              "expected a fraction of the smaller radius in [1e-3, 0.5] (Hertz's law assumes small "
              "overlaps)");
       sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
+      sc.run.softening = r.bounded("softening", sc.run.softening, 1.0, 100.0, "(E divided by it)");
       r.finish(
           "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, "
           "min_particles_per_thread, "
-          "coulomb_truncation, max_overlap, restore_springs");
+          "coulomb_truncation, max_overlap, restore_springs, softening");
     }
   });
   section([&] {
@@ -675,7 +691,8 @@ std::vector<std::string> preset_names() {
   return out;
 }
 
-Scene load_scene(const std::string& path_or_preset, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path_or_preset, const std::vector<std::string>& overrides,
+                 const std::string& profile) {
   std::string path = path_or_preset;
   if (!std::filesystem::is_regular_file(path)) {  // a directory of that name is not a scene
     path = preset_path(path_or_preset);
@@ -689,7 +706,18 @@ Scene load_scene(const std::string& path_or_preset, const std::vector<std::strin
   if (!in) throw InputError(path + ": cannot read the scene file");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_scene(text.str(), path, overrides);
+  if (profile.empty()) return parse_scene(text.str(), path, overrides);
+  std::vector<std::string> all;
+  std::string names;
+  for (const auto& p : run_profiles()) {
+    names += (names.empty() ? "" : ", ") + std::string(p.name);
+    if (p.name == profile) all = p.overrides;
+  }
+  if (all.empty()) throw InputError("--profile", "", profile, "expected one of: " + names);
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  Scene scene = parse_scene(text.str(), path, all);
+  scene.profile = profile;
+  return scene;
 }
 
 }  // namespace gi::dem_run

@@ -55,6 +55,9 @@ struct RunSpec {
   bool damping_in_spring = false;       // coulomb_truncation = "spring+damping" (LAMMPS's)
   bool restore_springs = true;          // start impacts from the bed's contact springs
   double max_overlap = 0.05;            // overlap guard, fraction of the smaller radius
+  // The impact's Young's moduli divided by this (a shortcut: longer contacts, larger steps;
+  // docs/dem-run.md). The bed keeps the scene's moduli: it is prepared, keyed and stored at them.
+  double softening = 1.0;
 };
 
 struct OutputSpec {
@@ -92,6 +95,9 @@ struct Scene {
   // none for explicit particles without a box).
   std::vector<dem::Wall> walls() const;
   dem::MaterialTable material_table() const;
+  // The impact's: every Young's modulus divided by run.softening.
+  dem::MaterialTable impact_material_table() const;
+  std::string profile;  // the run profile that set some keys (load_scene), or empty
   // The engine settings of a run of this scene (time step, steps per contact, threads, sleeping,
   // truncation rule) for the fastest expected speed; every engine built for a scene uses these.
   dem::EngineSettings engine_settings(double expected_speed, int threads) const;
@@ -115,8 +121,18 @@ void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& p
 
 Scene parse_scene(const std::string& text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
-// Reads a file, or a preset name from data/scenes/.
-Scene load_scene(const std::string& path_or_preset, const std::vector<std::string>& overrides = {});
+// Named sets of overrides that cheapen an impact, measured against the careful reference
+// (docs/benchmarks.md, "DEM work-precision"); never the default.
+struct RunProfile {
+  std::string_view name, description;
+  std::vector<std::string> overrides;
+};
+const std::vector<RunProfile>& run_profiles();
+
+// Reads a file, or a preset name from data/scenes/. A `profile` (run_profiles) applies its
+// overrides before `overrides`, which win; the scene records its name.
+Scene load_scene(const std::string& path_or_preset, const std::vector<std::string>& overrides = {},
+                 const std::string& profile = {});
 // data/scenes/<name>.toml if `name` is a preset, else empty.
 std::string preset_path(const std::string& name);
 std::vector<std::string> preset_names();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -248,6 +249,19 @@ std::optional<models::FormError> parse_form_error(const json& document, const st
   return out;
 }
 
+std::optional<double> parse_projectile_diameter(const json& document, const std::string& source) {
+  if (!document.is_object() || !document.contains("projectile")) return std::nullopt;
+  const json& p = require_object(document, "projectile", "", source);
+  reject_unknown_keys(p, {"note", "diameter", "density"}, "projectile.", source);
+  if (!p.contains("diameter"))
+    throw InputError(source, "projectile.diameter", "", "missing; the projectile diameter (m)");
+  const double d = read_number(p, "diameter", "projectile.", source);
+  if (!(d > 0.0 && d <= 1e3))
+    throw InputError(source, "projectile.diameter", shown(p.at("diameter")),
+                     "expected a diameter in (0, 1e3] m");
+  return d;
+}
+
 namespace {
 // Deeper than any model file needs; a deeper document is rejected while it is parsed, before
 // it is built.
@@ -288,9 +302,10 @@ models::PonceletModel read_model_file(const std::filesystem::path& path) {
 
 ModelDocument read_model_document(const std::filesystem::path& path) {
   const json document = parse_file(path);
-  ModelDocument out{parse_model(document, path.string()), std::nullopt, std::nullopt};
+  ModelDocument out{parse_model(document, path.string()), std::nullopt, std::nullopt, std::nullopt};
   out.covariance = parse_covariance(document, out.model, path.string());
   out.form_error = parse_form_error(document, path.string());
+  out.diameter = parse_projectile_diameter(document, path.string());
   return out;
 }
 
@@ -334,11 +349,20 @@ nlohmann::ordered_json form_error_to_json(const models::FormError& error) {
           {"traces", error.traces}};
 }
 
+nlohmann::ordered_json projectile_to_json(double diameter, double mass) {
+  return {{"note",
+           "the calibrated projectile (a sphere): what predict_depth --to-diameter scales from"},
+          {"diameter", diameter},
+          {"density", mass / (std::numbers::pi * diameter * diameter * diameter / 6.0)}};
+}
+
 nlohmann::ordered_json document_to_json(const ModelDocument& document) {
   nlohmann::ordered_json out;
   out["model"] = model_to_json(document.model);
   if (document.covariance) out["covariance"] = covariance_to_json(*document.covariance);
   if (document.form_error) out["form_error"] = form_error_to_json(*document.form_error);
+  if (document.diameter)
+    out["projectile"] = projectile_to_json(*document.diameter, document.model.mass);
   return out;
 }
 

@@ -38,10 +38,16 @@ std::optional<ParameterCovariance> parse_covariance(const nlohmann::json& docume
                                                     const models::PonceletModel& model,
                                                     const std::string& source);
 
+// "projectile" beside "model": the calibrated sphere's diameter (m), its density being the
+// model's mass over its volume; nullopt when absent.
+std::optional<double> parse_projectile_diameter(const nlohmann::json& document,
+                                                const std::string& source);
+
 struct ModelDocument {
   models::PonceletModel model;
   std::optional<ParameterCovariance> covariance;
   std::optional<models::FormError> form_error;  // "form_error" beside "model", when present
+  std::optional<double> diameter;               // "projectile": {"diameter"}, when present
 };
 ModelDocument read_model_document(const std::filesystem::path& path);
 
@@ -51,6 +57,7 @@ nlohmann::json model_to_json(const models::PonceletModel& model);
 // parse_form_error read them.
 nlohmann::ordered_json covariance_to_json(const ParameterCovariance& covariance);
 nlohmann::ordered_json form_error_to_json(const models::FormError& error);
+nlohmann::ordered_json projectile_to_json(double diameter, double mass);
 // The whole document: "model", and "covariance" and "form_error" when it has them.
 nlohmann::ordered_json document_to_json(const ModelDocument& document);
 

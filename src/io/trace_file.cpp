@@ -63,7 +63,7 @@ void finish(fitting::Trace& trace, const std::string& path, const TraceReadOptio
                      (p.value == 0 ? "missing or not positive; " : "") + p.expected +
                          " (give it in the file or with --mass)")
               .what());
-    else if (p.column == "v0" || p.column == "g")
+    else if (p.column == "v0" || p.column == "g" || p.column == "diameter")
       lines.emplace_back(InputError(path, p.column, number_text(p.value), p.expected).what());
     else if (p.row == 0)
       lines.emplace_back(
@@ -99,7 +99,7 @@ fitting::Trace read_trace_csv(const std::string& path, const TraceReadOptions& o
       if (eq == std::string::npos) continue;  // a plain comment
       const std::string key = trim(t.substr(1, eq - 1)), value = trim(t.substr(eq + 1));
       double x = 0.0;
-      if (key == "mass" || key == "v0" || key == "g") {
+      if (key == "mass" || key == "v0" || key == "g" || key == "diameter") {
         if (!parse_double(value, x))
           throw InputError(path, "line " + std::to_string(number) + " " + key, value,
                            "a number in SI units");
@@ -109,6 +109,7 @@ fitting::Trace read_trace_csv(const std::string& path, const TraceReadOptions& o
           have_v0 = true;
         }
         if (key == "g") trace.gravity = x;
+        if (key == "diameter") trace.diameter = x;
       }
       continue;
     }
@@ -171,6 +172,8 @@ fitting::Trace read_trace_hdf5(const std::string& path, const TraceReadOptions& 
       have_v0 = true;
     }
     if (hdf5::has_attribute(file, "g")) trace.gravity = hdf5::read_double_attribute(file, "g");
+    if (hdf5::has_attribute(file, "diameter"))
+      trace.diameter = hdf5::read_double_attribute(file, "diameter");
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

@@ -177,6 +177,11 @@ nlohmann::ordered_json fit_document(const std::vector<fitting::CandidateFit>& fi
   doc["model"] = io::model_to_json(best.model(traces.front()));
   if (auto cov = covariance_json(best); !cov.is_null()) doc["covariance"] = std::move(cov);
   if (run.form_error) doc["form_error"] = io::form_error_to_json(*run.form_error);
+  // The projectile, when every trace names the same diameter (a scaling law starts from it).
+  const double d = traces.front().diameter;
+  bool one_diameter = d > 0.0;
+  for (const auto& t : traces) one_diameter = one_diameter && t.diameter == d;
+  if (one_diameter) doc["projectile"] = io::projectile_to_json(d, best.model(traces.front()).mass);
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const auto& t : traces)
     inputs.push_back({{"file", t.source},

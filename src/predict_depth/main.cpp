@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,12 +75,59 @@ struct Arguments {
   std::optional<double> mu, rho_p, rho_g, diameter;
   int precision = 10;
   bool uncertainty = false;
+  // Transfer to another projectile (models/scaling_law.hpp).
+  std::optional<double> to_diameter, to_density, from_diameter;
+  double friction_ratio = 1.0, grain_density_ratio = 1.0;
+  std::string law = "katsuragi-durian";
+  std::vector<std::string> law_models;
+  std::string transfer_out;
 };
+
+// --to-diameter: the model file's model carried to the new projectile in place, its covariance
+// with it (the form error is relative and stays); says how on stderr, writes --transfer-out.
+void transfer(const Arguments& a, gi::io::ModelDocument& document) {
+  gi::predict::TransferRequest request;
+  request.law = a.law;
+  request.from_diameter = a.from_diameter.value_or(document.diameter.value_or(0.0));
+  request.to_diameter = *a.to_diameter;
+  request.to_density = a.to_density.value_or(0.0);
+  request.friction_ratio = a.friction_ratio;
+  request.grain_density_ratio = a.grain_density_ratio;
+  for (const auto& path : a.law_models) {
+    auto other = gi::io::read_model_document(path);
+    if (!other.diameter)
+      throw InputError(path, "projectile", "",
+                       "missing; the fitted law needs each model's diameter");
+    request.others.push_back(
+        {std::move(other.model), std::move(other.covariance), *other.diameter});
+  }
+  if (!a.law_models.empty() && a.law != "fitted")
+    throw InputError("--law-model", "", a.law_models.front(), "only with --law fitted");
+  auto t = gi::predict::transfer_model(
+      document.model, document.covariance ? &*document.covariance : nullptr, request);
+  std::cerr << "predict_depth: transferred by " << t.summary << '\n';
+  document.model = std::move(t.model);
+  document.covariance = std::move(t.covariance);
+  document.diameter = request.to_diameter;
+  if (!a.transfer_out.empty()) {
+    gi::io::AtomicFile file(a.transfer_out);
+    auto doc = gi::io::document_to_json(document);
+    doc["transfer"] = t.summary;
+    file.stream() << doc.dump(2) << '\n';
+    file.commit();
+  }
+}
 
 int run(const Arguments& a) {
   if (!a.output.empty() && a.output != "-") gi::io::check_output_file(a.output, "-o");
   if (!a.trajectory.empty()) gi::io::check_output_file(a.trajectory, "--trajectory");
+  if (!a.transfer_out.empty()) {
+    if (!a.to_diameter)
+      throw InputError("--transfer-out", "", a.transfer_out, "needs --to-diameter");
+    gi::io::check_output_file(a.transfer_out, "--transfer-out");
+  }
   auto document = gi::io::read_model_document(a.model_path);
+  if (a.to_diameter) transfer(a, document);
   const auto& model = document.model;
   if (a.uncertainty && !document.covariance && !document.form_error)
     throw InputError(a.model_path, "covariance", "",
@@ -248,8 +296,36 @@ int main(int argc, char** argv) {
   uehara->add_option("--rho-p", a.rho_p, "projectile density, kg/m^3");
   uehara->add_option("--rho-g", a.rho_g, "grain density, kg/m^3");
   uehara->add_option("--diameter", a.diameter, "projectile diameter, m");
+  auto* scale = app.add_option_group("Another projectile",
+                                     "carry the model to another sphere by a scaling law before "
+                                     "predicting (docs/poncelet-fit.md)");
+  scale->add_option("--to-diameter", a.to_diameter, "the new projectile's diameter, m");
+  scale->add_option("--to-density", a.to_density,
+                    "its density, kg/m^3 (default: the calibrated projectile's)");
+  scale
+      ->add_option("--law", a.law,
+                   "katsuragi-durian, uehara, or fitted (per-parameter size "
+                   "exponents from --law-model calibrations)")
+      ->check(CLI::IsMember({"katsuragi-durian", "uehara", "fitted"}))
+      ->capture_default_str();
+  scale->add_option("--law-model", a.law_models,
+                    "with --law fitted: a calibration of the same family at another diameter "
+                    "(repeatable)");
+  scale->add_option("--from-diameter", a.from_diameter,
+                    "the calibrated projectile's diameter, m (default: the model file's "
+                    "\"projectile\")");
+  scale
+      ->add_option("--friction-ratio", a.friction_ratio,
+                   "the new grains' friction over the calibrated ones'")
+      ->capture_default_str();
+  scale
+      ->add_option("--grain-density-ratio", a.grain_density_ratio,
+                   "the new grains' density over the calibrated ones'")
+      ->capture_default_str();
+  scale->add_option("--transfer-out", a.transfer_out, "also write the carried model file here");
   app.footer(
-      "Example:\n  predict_depth data/models/example-two-regime.json --v0-range 1:10:10\n"
+      "Examples:\n  predict_depth data/models/example-two-regime.json --v0-range 1:10:10\n"
+      "  predict_depth fit-D10.json --to-diameter 0.02 --law uehara --v0 1,2,3\n"
       "Exit status: 0 ok, 2 bad input, 3 numerical failure.");
 
   if (const auto status = gi::io::parse_command_line(app, argc, argv)) return *status;

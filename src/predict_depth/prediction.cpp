@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -213,6 +214,69 @@ void write_trajectory_csv(std::ostream& out, const models::PonceletModel& model,
                    trajectory.speed[i], precision, trajectory.force[i], precision);
   }
   out << buffer;
+}
+
+TransferResult transfer_model(const models::PonceletModel& model,
+                              const models::ParameterCovariance* covariance,
+                              const TransferRequest& request) {
+  const double d0 = request.from_diameter, d1 = request.to_diameter;
+  if (!(d0 > 0.0 && d0 <= 1e3))
+    throw std::invalid_argument(
+        "the calibrated projectile's diameter is not known: the model file has no "
+        "\"projectile\" (give --from-diameter)");
+  if (!(d1 > 0.0 && d1 <= 1e3))
+    throw std::invalid_argument(fmt::format("--to-diameter = {}: expected (0, 1e3] m", d1));
+  const double volume = std::numbers::pi * d0 * d0 * d0 / 6.0;
+  const double rho = model.mass / volume;
+  const double rho1 = request.to_density > 0.0 ? request.to_density : rho;
+  if (!(rho1 > 0.0 && rho1 <= 1e6))
+    throw std::invalid_argument(fmt::format("--to-density = {}: expected (0, 1e6] kg/m^3", rho1));
+  for (double r : {request.friction_ratio, request.grain_density_ratio})
+    if (!(r > 0.0 && r <= 1e3))
+      throw std::invalid_argument(fmt::format("a ratio of {}: expected (0, 1e3]", r));
+  const models::ImpactSetup from{d0, rho, 1.0, 1.0};
+  const models::ImpactSetup to{d1, rho1, request.grain_density_ratio, request.friction_ratio};
+  TransferResult out;
+  if (request.law == "fitted") {
+    if (request.others.empty())
+      throw std::invalid_argument(
+          "the fitted law needs calibrations at other diameters (--law-model FILE ...)");
+    if (rho1 != rho || request.friction_ratio != 1.0 || request.grain_density_ratio != 1.0)
+      throw std::invalid_argument(
+          "the fitted law has size exponents only: keep the density and the grains, or use "
+          "--law katsuragi-durian or uehara");
+    std::vector<models::PonceletModel> models{model};
+    std::vector<const models::ParameterCovariance*> covariances{covariance};
+    std::vector<double> diameters{d0};
+    for (const auto& c : request.others) {
+      models.push_back(c.model);
+      covariances.push_back(c.covariance ? &*c.covariance : nullptr);
+      diameters.push_back(c.diameter);
+    }
+    const auto fit = models::fit_size_law(models, covariances, diameters, d1);
+    out.model = fit.result.model;
+    out.covariance = fit.result.covariance;
+    std::string exps;
+    for (std::size_t i = 0; i < fit.names.size(); ++i)
+      exps += fmt::format("{}{} ∝ D^{:.3f}", i ? ", " : "", fit.names[i], fit.exponents[i]);
+    out.summary = fmt::format("fitted law over {} diameters: {}", diameters.size(), exps);
+  } else {
+    const models::ScalingLaw* law = models::find_scaling_law(request.law);
+    if (!law)
+      throw std::invalid_argument("--law = " + request.law +
+                                  ": expected katsuragi-durian, uehara or fitted");
+    const models::ScaleFactors s = law->factors(from, to);
+    auto t = models::transfer(model, covariance, from, to, s);
+    out.model = std::move(t.model);
+    out.covariance = std::move(t.covariance);
+    out.summary = fmt::format("{} ({}; {}): h x {:.4g}, force x {:.4g}, lengths x {:.4g}",
+                              law->name, law->formula, law->reference, s.h, s.force, s.length);
+  }
+  out.summary += fmt::format(
+      "; D {:g} -> {:g} m, rho_p {:.5g} -> {:.5g} kg/m^3, mass {:.5g} -> "
+      "{:.5g} kg",
+      d0, d1, rho, rho1, model.mass, out.model.mass);
+  return out;
 }
 
 }  // namespace gi::predict

@@ -12,6 +12,7 @@
 #include "models/cvode_integrator.hpp"
 #include "models/parameter_covariance.hpp"
 #include "models/poncelet_model.hpp"
+#include "models/scaling_law.hpp"
 #include "models/uehara_law.hpp"
 
 namespace gi::predict {
@@ -56,6 +57,30 @@ using Solve = std::function<models::ImpactResult(const models::PonceletModel&, d
 std::optional<Spread> propagate(const models::PonceletModel& model,
                                 const models::ParameterCovariance& covariance, double v0,
                                 const models::ImpactResult& base, const Solve& solve);
+
+// A calibrated model carried to another projectile by a scaling law (models/scaling_law.hpp).
+// The fitted law takes the other calibrations of the same family at other diameters.
+struct Calibration {
+  models::PonceletModel model;
+  std::optional<models::ParameterCovariance> covariance;
+  double diameter = 0.0;  // m
+};
+struct TransferRequest {
+  std::string law = "katsuragi-durian";           // or uehara, fitted
+  double from_diameter = 0.0, to_diameter = 0.0;  // m
+  double to_density = 0.0;  // kg/m^3; 0: the calibrated projectile's (from its mass)
+  double friction_ratio = 1.0, grain_density_ratio = 1.0;  // mu'/mu, rho_g'/rho_g
+  std::vector<Calibration> others;                         // fitted: the other sizes
+};
+struct TransferResult {
+  models::PonceletModel model;
+  std::optional<models::ParameterCovariance> covariance;
+  std::string summary;  // which law, its formula, the factors or exponents, the new mass
+};
+// Throws std::invalid_argument naming what is wrong (unknown law, missing diameter, ...).
+TransferResult transfer_model(const models::PonceletModel& model,
+                              const models::ParameterCovariance* covariance,
+                              const TransferRequest& request);
 
 // CSV with a header line: v0,depth,t_stop,end[,t_switch,v_switch][,uehara_depth]
 // [,depth_sigma,t_stop_sigma][,depth_form_sigma,t_stop_form_sigma] (SI units).

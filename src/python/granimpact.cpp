@@ -46,7 +46,9 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt_number(double x) { return fmt::format("{}", x); }
+std::string fmt_number(double x) {
+  return fmt::format("{}", x);
+}
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // A vector moved into a numpy array without a copy: the array owns it through a capsule.
@@ -96,9 +98,10 @@ struct Model {
   std::string source;
 
   static Model from_json(const nlohmann::json& j, const std::string& source) {
-    Model m{{gi::io::parse_model(j, source), std::nullopt, std::nullopt}, source};
+    Model m{{gi::io::parse_model(j, source), std::nullopt, std::nullopt, std::nullopt}, source};
     m.document.covariance = gi::io::parse_covariance(j, m.document.model, source);
     m.document.form_error = gi::io::parse_form_error(j, source);
+    m.document.diameter = gi::io::parse_projectile_diameter(j, source);
     return m;
   }
   nlohmann::ordered_json to_json() const { return gi::io::document_to_json(document); }
@@ -118,8 +121,8 @@ std::vector<double> checked_speeds(const Array& v0) {
   return speeds;
 }
 
-gi::predict::PredictOptions predict_options(const std::string& method, double z_max,
-                                            double t_max, double rtol) {
+gi::predict::PredictOptions predict_options(const std::string& method, double z_max, double t_max,
+                                            double rtol) {
   gi::predict::PredictOptions o;
   if (method != "exact" && method != "cvode")
     throw InputError("method", "", method, "expected exact or cvode");
@@ -162,7 +165,8 @@ py::dict predict(const Model& m, const Array& v0, const std::string& method, boo
       t_switch[i] = r.switch_times.front(), v_switch[i] = r.switch_speeds.front();
       switches = true;
     }
-    if (rows[i].spread) depth_sigma[i] = rows[i].spread->depth, t_stop_sigma[i] = rows[i].spread->time;
+    if (rows[i].spread)
+      depth_sigma[i] = rows[i].spread->depth, t_stop_sigma[i] = rows[i].spread->time;
     if (rows[i].form_spread)
       depth_form[i] = rows[i].form_spread->depth, t_stop_form[i] = rows[i].form_spread->time;
   }
@@ -172,7 +176,8 @@ py::dict predict(const Model& m, const Array& v0, const std::string& method, boo
   out["depth"] = to_numpy(std::move(depth), shape);
   out["t_stop"] = to_numpy(std::move(t_stop), shape);
   out["final_speed"] = to_numpy(std::move(final_speed), shape);
-  out["end"] = py::module_::import("numpy").attr("array")(end).attr("reshape")(py::tuple(py::cast(shape)));
+  out["end"] =
+      py::module_::import("numpy").attr("array")(end).attr("reshape")(py::tuple(py::cast(shape)));
   if (switches || m.document.model.h->region_count() > 1) {
     out["t_switch"] = to_numpy(std::move(t_switch), shape);
     out["v_switch"] = to_numpy(std::move(v_switch), shape);
@@ -279,7 +284,8 @@ FitResult fit(const py::list& items, std::vector<std::string> h, std::vector<std
   auto known = [](const std::vector<std::string>& given, auto names, const char* key) {
     for (const auto& g : given)
       if (std::find(names.begin(), names.end(), g) == names.end())
-        throw InputError(key, "", g, "unknown form; expected one of: " + gi::models::join_names(names));
+        throw InputError(key, "", g,
+                         "unknown form; expected one of: " + gi::models::join_names(names));
   };
   known(h, gi::models::velocity_drag_forms(), "h");
   known(f, gi::models::depth_resistance_forms(), "f");
@@ -293,8 +299,7 @@ FitResult fit(const py::list& items, std::vector<std::string> h, std::vector<std
     traces.push_back(to_trace(items[i], i, mass, min_rows));
   if (options.route == gi::fitting::Route::force)
     for (const auto& t : traces)
-      if (!t.has_force())
-        throw InputError(t.source, "F", "", "missing; the force route needs F");
+      if (!t.has_force()) throw InputError(t.source, "F", "", "missing; the force route needs F");
   FitResult out;
   {
     py::gil_scoped_release release;
@@ -328,17 +333,19 @@ std::vector<std::string> overrides_of(const py::object& set) {
   return out;
 }
 
-py::list run_dem(const std::string& scene_name, const std::optional<std::vector<double>>& speeds_given,
-                 int threads_given, const py::object& set, const std::optional<py::object>& bed_given,
+py::list run_dem(const std::string& scene_name,
+                 const std::optional<std::vector<double>>& speeds_given, int threads_given,
+                 const py::object& set, const std::optional<py::object>& bed_given,
                  const std::optional<py::object>& output, const py::object& progress, bool resume,
-                 double checkpoint_every) {
+                 double checkpoint_every, const std::string& profile) {
   using namespace gi::dem_run;
-  const Scene scene = load_scene(scene_name, overrides_of(set));
+  const Scene scene = load_scene(scene_name, overrides_of(set), profile);
   if (scene.explicit_particles())
     throw InputError(scene_name, "particles", "",
                      "expected a scene with a bed (this one lists its particles explicitly)");
   if (!(threads_given >= 0 && threads_given <= 4096))
-    throw InputError("threads", "", std::to_string(threads_given), "expected 0 (all cores) to 4096");
+    throw InputError("threads", "", std::to_string(threads_given),
+                     "expected 0 (all cores) to 4096");
   if (!(checkpoint_every >= 0.0 && std::isfinite(checkpoint_every)))
     throw InputError("checkpoint_every", "", fmt_number(checkpoint_every),
                      "expected seconds >= 0 (0: never)");
@@ -406,7 +413,8 @@ py::list run_dem(const std::string& scene_name, const std::optional<std::vector<
       };
       r = run_impact(scene, bed.grains, springs, v0, threads, on_progress, cp);
       if (r.ended != "interrupted") {
-        write_impact(stem + ".h5", r, scene, {found.path, bed.stats.height, bed.stats.packing_fraction});
+        write_impact(stem + ".h5", r, scene,
+                     {found.path, bed.stats.height, bed.stats.packing_fraction});
         write_snapshot_vtk(stem, r);
       }
     }
@@ -450,22 +458,30 @@ PYBIND11_MODULE(granimpact, m) {
   py::class_<Model>(m, "Model",
                     "A calibrated Poncelet model, m z'' = m g - f(z) - h(z) z'|z'|, with its fit's "
                     "covariance and form error when it has them (docs/model-file.md).")
-      .def(py::init([](const py::dict& d) { return Model::from_json(from_python(d, "model"), "model"); }),
+      .def(py::init([](const py::dict& d) {
+             return Model::from_json(from_python(d, "model"), "model");
+           }),
            py::arg("document"),
            "From a dict: {\"model\": {...}} as in a model file, or the bare model "
            "{\"mass\", \"g\", \"h\": {\"form\", ...}, \"f\": {\"form\", ...}}.")
-      .def("to_dict", [](const Model& self) { return to_python(self.to_json()); },
-           "The model file's content: {\"model\": ...} and, when known, covariance and form_error.")
-      .def("write", [](const Model& self, const py::object& path) {
-             gi::io::AtomicFile file(path_text(path));
-             file.stream() << self.to_json().dump(2) << '\n';
-             file.commit();
-           }, py::arg("path"), "Write it as a model file (predict_depth reads it).")
+      .def(
+          "to_dict", [](const Model& self) { return to_python(self.to_json()); },
+          "The model file's content: {\"model\": ...} and, when known, covariance and form_error.")
+      .def(
+          "write",
+          [](const Model& self, const py::object& path) {
+            gi::io::AtomicFile file(path_text(path));
+            file.stream() << self.to_json().dump(2) << '\n';
+            file.commit();
+          },
+          py::arg("path"), "Write it as a model file (predict_depth reads it).")
       .def_property_readonly("mass", [](const Model& s) { return s.document.model.mass; })
       .def_property_readonly("g", [](const Model& s) { return s.document.model.gravity; })
-      .def_property_readonly("label", [](const Model& s) {
-        return std::string(s.document.model.h->form()) + " + " + std::string(s.document.model.f->form());
-      })
+      .def_property_readonly("label",
+                             [](const Model& s) {
+                               return std::string(s.document.model.h->form()) + " + " +
+                                      std::string(s.document.model.f->form());
+                             })
       .def("__repr__", [](const Model& s) {
         return "<granimpact.Model " + gi::io::model_to_json(s.document.model).dump() + ">";
       });
@@ -486,21 +502,29 @@ PYBIND11_MODULE(granimpact, m) {
         "z(t), v(t) and the force F(t) of one impact by CVODE, at the times t (s) or at `samples` "
         "times up to 1.05 t_stop; a dict of arrays t, z, v, F.");
 
-  py::class_<FitResult>(m, "FitResult", "The regime comparison of a fit and its first-ranked model.")
+  py::class_<FitResult>(m, "FitResult",
+                        "The regime comparison of a fit and its first-ranked model.")
       .def_property_readonly("best", [](const FitResult& r) { return r.best; })
-      .def_property_readonly("model", [](const FitResult& r) {
-        return Model::from_json(nlohmann::json::parse(r.document.dump()), "fit");
-      })
-      .def_property_readonly("candidates", [](const FitResult& r) { return to_python(r.document["candidates"]); },
-                             "One dict per candidate, in rank order: form, parameters (value, "
-                             "sigma, identifiable, at_bound), misfits, AIC, BIC, supported and why not.")
-      .def("to_dict", [](const FitResult& r) { return to_python(r.document); },
-           "The whole model file poncelet_fit -o writes.")
-      .def("write", [](const FitResult& r, const py::object& path) {
-             gi::io::AtomicFile file(path_text(path));
-             file.stream() << r.document.dump(2) << '\n';
-             file.commit();
-           }, py::arg("path"), "Write the model file (predict_depth reads it).");
+      .def_property_readonly("model",
+                             [](const FitResult& r) {
+                               return Model::from_json(nlohmann::json::parse(r.document.dump()),
+                                                       "fit");
+                             })
+      .def_property_readonly(
+          "candidates", [](const FitResult& r) { return to_python(r.document["candidates"]); },
+          "One dict per candidate, in rank order: form, parameters (value, "
+          "sigma, identifiable, at_bound), misfits, AIC, BIC, supported and why not.")
+      .def(
+          "to_dict", [](const FitResult& r) { return to_python(r.document); },
+          "The whole model file poncelet_fit -o writes.")
+      .def(
+          "write",
+          [](const FitResult& r, const py::object& path) {
+            gi::io::AtomicFile file(path_text(path));
+            file.stream() << r.document.dump(2) << '\n';
+            file.commit();
+          },
+          py::arg("path"), "Write the model file (predict_depth reads it).");
 
   m.def("fit", &fit, py::arg("traces"), py::arg("h") = std::vector<std::string>{},
         py::arg("f") = std::vector<std::string>{}, py::arg("route") = "trajectory",
@@ -509,22 +533,26 @@ PYBIND11_MODULE(granimpact, m) {
         "Calibrate every h x f form (or those named) jointly to the traces, as poncelet_fit "
         "does. A trace is a file path (HDF5 from dem_run, or CSV) or a dict of arrays t, z "
         "(and v, F) with mass (and v0, g). Returns a FitResult.");
-  m.def("forms", [] {
-    py::dict d;
-    py::list h, f;
-    for (auto n : gi::models::velocity_drag_forms()) h.append(std::string(n));
-    for (auto n : gi::models::depth_resistance_forms()) f.append(std::string(n));
-    d["h"] = h, d["f"] = f;
-    return d;
-  }, "The registered h and f forms, by name.");
+  m.def(
+      "forms",
+      [] {
+        py::dict d;
+        py::list h, f;
+        for (auto n : gi::models::velocity_drag_forms()) h.append(std::string(n));
+        for (auto n : gi::models::depth_resistance_forms()) f.append(std::string(n));
+        d["h"] = h, d["f"] = f;
+        return d;
+      },
+      "The registered h and f forms, by name.");
 
   m.def("run_dem", &run_dem, py::arg("scene") = "small", py::arg("speeds") = py::none(),
         py::arg("threads") = 0, py::arg("set") = py::none(), py::arg("bed") = py::none(),
-        py::arg("output") = py::none(), py::arg("progress") = py::none(),
-        py::arg("resume") = false, py::arg("checkpoint_every") = 600.0,
+        py::arg("output") = py::none(), py::arg("progress") = py::none(), py::arg("resume") = false,
+        py::arg("checkpoint_every") = 600.0, py::arg("profile") = "",
         "Run a scene's impacts with the DEM engine, as dem_run does: scene is a TOML file or a "
         "preset name; set a dict of scene overrides ({\"run.t_max\": 0.02}) or a list of "
-        "\"key=value\"; the bed is reused from the output directory, given, or prepared. Writes "
+        "\"key=value\"; profile a named shortcut (dem_run --profile); the bed is reused from the "
+        "output directory, given, or prepared. Writes "
         "each impact's HDF5 file and returns one dict per speed (v0, depth, t_stop, ended, path, "
         "and the arrays t, z, v, F, F_avg). progress(dict) is called about twice a second. "
         "Ctrl-C stops the running impact with its checkpoint kept (resume=True continues it) and "

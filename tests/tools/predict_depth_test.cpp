@@ -179,6 +179,30 @@ TEST(PredictDepth, BadOptionsExitTwoWithAMessage) {
   EXPECT_NE(help.out.find("--v0-range"), std::string::npos);
 }
 
+// --to-diameter: a model file without its projectile needs --from-diameter; the fitted law needs
+// other calibrations; a transfer to the same ball changes no digit; one to another ball says how.
+TEST(PredictDepth, TransferToAnotherProjectile) {
+  const auto model = quoted(data / "models/example-two-regime.json");
+  const auto same = run_tool(quoted(tool) + " " + model + " --v0 2 --to-diameter 0.04");
+  EXPECT_EQ(same.status, 2);
+  EXPECT_NE(same.err.find("--from-diameter"), std::string::npos) << same.err;
+  const auto fitted = run_tool(quoted(tool) + " " + model +
+                               " --v0 2 --to-diameter 0.02 --from-diameter 0.04 --law fitted");
+  EXPECT_EQ(fitted.status, 2);
+  EXPECT_NE(fitted.err.find("--law-model"), std::string::npos) << fitted.err;
+  const auto plain = run_tool(quoted(tool) + " " + model + " --v0 2,5 --precision 17");
+  for (const char* law : {"katsuragi-durian", "uehara"}) {
+    const auto r = run_tool(quoted(tool) + " " + model + " --v0 2,5 --precision 17 --law " + law +
+                            " --to-diameter 0.04 --from-diameter 0.04");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, plain.out) << law;
+    const auto other = run_tool(quoted(tool) + " " + model + " --v0 2 --law " + law +
+                                " --to-diameter 0.02 --from-diameter 0.04");
+    EXPECT_EQ(other.status, 0);
+    EXPECT_NE(other.err.find(std::string("transferred by ") + law), std::string::npos) << other.err;
+  }
+}
+
 TEST(PredictDepth, FailedOutputLeavesNoFile) {
   const auto dir = std::filesystem::temp_directory_path() / "gi_no_such_dir";
   std::filesystem::remove_all(dir);
