@@ -1103,8 +1103,8 @@ def compare_study(ref_dir, groups, summary, lines):
     lines += ["", f"Over {len(dd)} impacts: mean |Δ depth| {np.mean(np.abs(dd)):.2%}, largest "
               f"{abs(dd[worst]):.2%} ({rows[worst][0]} at {rows[worst][1]['v0']:g} m/s); mean "
               f"|Δ t_stop| {np.mean(np.abs(dt)):.1%}, largest {np.max(np.abs(dt)):.1%}. One impact is "
-              "one draw of a chaotic process: two runs a part in a million apart differ by ~0.4 % "
-              "in depth here (docs/benchmarks.md).\n"]
+              "one draw of a chaotic process: runs a part in a million apart differ by ~0.4 % in "
+              "depth on the paper-D10 impact at 5 m/s and by ~2 % on s1 (docs/benchmarks.md).\n"]
 
 
 def predictions(out_dir, group, label, summary, lines):

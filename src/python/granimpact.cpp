@@ -226,6 +226,30 @@ py::dict trajectory(const Model& m, double v0, const std::optional<Array>& times
   return d;
 }
 
+// The model carried to another sphere by a scaling law (predict_depth --to-diameter).
+Model transfer(const Model& m, double diameter, std::optional<double> density,
+               const std::string& law, std::optional<double> from_diameter, double friction_ratio,
+               double grain_density_ratio, const std::vector<Model>& others) {
+  gi::predict::TransferRequest request;
+  request.law = law;
+  request.from_diameter = from_diameter.value_or(m.document.diameter.value_or(0.0));
+  request.to_diameter = diameter;
+  request.to_density = density.value_or(0.0);
+  request.friction_ratio = friction_ratio;
+  request.grain_density_ratio = grain_density_ratio;
+  for (const auto& o : others) {
+    if (!o.document.diameter)
+      throw InputError(o.source, "projectile", "",
+                       "missing; the fitted law needs each model's diameter");
+    request.others.push_back({o.document.model, o.document.covariance, *o.document.diameter});
+  }
+  auto t = gi::predict::transfer_model(
+      m.document.model, m.document.covariance ? &*m.document.covariance : nullptr, request);
+  Model out{{std::move(t.model), std::move(t.covariance), m.document.form_error, diameter},
+            m.source + " carried by " + law};
+  return out;
+}
+
 // A trace from a path (HDF5 or CSV, as poncelet_fit reads them) or a dict of arrays
 // {"t", "z", optional "v", "F", "v0", "g"; "mass" unless given to fit()}.
 gi::fitting::Trace to_trace(const py::handle& item, std::size_t index, std::optional<double> mass,
@@ -501,6 +525,15 @@ PYBIND11_MODULE(granimpact, m) {
         py::arg("t_max") = 100.0,
         "z(t), v(t) and the force F(t) of one impact by CVODE, at the times t (s) or at `samples` "
         "times up to 1.05 t_stop; a dict of arrays t, z, v, F.");
+
+  m.def("transfer", &transfer, py::arg("model"), py::arg("diameter"),
+        py::arg("density") = py::none(), py::arg("law") = "katsuragi-durian",
+        py::arg("from_diameter") = py::none(), py::arg("friction_ratio") = 1.0,
+        py::arg("grain_density_ratio") = 1.0, py::arg("others") = std::vector<Model>{},
+        "The model carried to a sphere of this diameter (m) and density (kg/m^3; default the "
+        "calibrated one's) by a scaling law: katsuragi-durian, uehara, or fitted (with `others`, "
+        "calibrations of the same family at other diameters); its covariance scaled alike "
+        "(docs/poncelet-fit.md, \"Another projectile\").");
 
   py::class_<FitResult>(m, "FitResult",
                         "The regime comparison of a fit and its first-ranked model.")

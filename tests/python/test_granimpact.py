@@ -210,3 +210,17 @@ def test_the_example_of_docs_python_md_runs_as_written(tmp_path):
     assert (tmp_path / "dem-output" / "python" / "depth.png").stat().st_size > 10000
     model = gi.load_model(tmp_path / "dem-output" / "python" / "model.json")
     assert float(gi.predict(model, 2.0)["depth"]) > 0
+
+
+def test_transfer_matches_predict_depth_to_the_bit():
+    model = gi.load_model(os.path.join(ROOT, "data", "models", "example-two-regime.json"))
+    carried = gi.transfer(model, 0.02, law="uehara", from_diameter=0.04)
+    assert carried.mass == pytest.approx(model.mass / 8)
+    ours = gi.predict(carried, [2.0, 5.0])["depth"]
+    out = subprocess.run([os.path.join(BIN, "predict_depth"), os.path.join(ROOT, "data", "models",
+                          "example-two-regime.json"), "--v0", "2,5", "--precision", "17",
+                          "--to-diameter", "0.02", "--from-diameter", "0.04", "--law", "uehara"],
+                         capture_output=True, text=True, check=True).stdout
+    assert [float(line.split(",")[1]) for line in out.splitlines()[1:]] == list(ours)
+    with pytest.raises(ValueError, match="from-diameter"):
+        gi.transfer(model, 0.02)
