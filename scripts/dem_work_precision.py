@@ -199,7 +199,7 @@ def ensemble(draws, ref, z_ref):
 
     def known(key):  # a run imported from before has no CPU time or step count on record
         x = [s.get(key) for s in draws]
-        return ms(x) if None not in x else None
+        return ms(x) if None not in x and all(v > 0 for v in x) else None
 
     return {"n": len(draws),
             "depth": ms([s["depth"] / d_ref - 1.0 for s in draws]),
@@ -251,25 +251,32 @@ def report(args):
 
 
 def figure(points, path):
+    """Per impact, the mean error of depth and of t_stop against CPU minutes, one point per
+    setting measured here (error bars: the spread over its draws), the fast profile's bounds
+    shaded (1 % in depth, 3 % in t_stop)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(len(points), 2, figsize=(10, 3.6 * len(points)), squeeze=False)
+    points = {k: [(n, e) for n, e in v if e["cpu"]] for k, v in points.items()}
+    points = {k: v for k, v in points.items() if v}
+    if not points:
+        return
+    fig, axes = plt.subplots(len(points), 2, figsize=(11, 3.8 * len(points)), squeeze=False)
     for row, (impact, pts) in zip(axes, points.items()):
-        for ax, key, label in ((row[0], "depth", "depth"), (row[1], "t_stop", "t_stop")):
+        for ax, key, target in ((row[0], "depth", 1.0), (row[1], "t_stop", 3.0)):
             for name, e in pts:
-                if e["cpu"] is None:
-                    continue
                 mean, spread = e[key]
-                ax.errorbar(e["cpu"][0] / 60, 100 * abs(mean) + 1e-3, yerr=100 * spread, fmt="o",
-                            capsize=3, label=name)
+                ax.errorbar(e["cpu"][0] / 60, 100 * mean, yerr=100 * spread,
+                            xerr=e["cpu"][1] / 60, fmt="o", capsize=3,
+                            label=f"{name} ({e['n']} run{'s' if e['n'] > 1 else ''})")
+            ax.axhspan(-target, target, color="grey", alpha=0.15, lw=0)
+            ax.axhline(0.0, color="black", lw=0.8)
             ax.set_xscale("log")
-            ax.set_yscale("log")
             ax.set_xlabel("CPU minutes per impact (one thread)")
-            ax.set_ylabel(f"|mean {label} error| (%)")
-            ax.set_title(f"{impact}: {label}")
+            ax.set_ylabel(f"{key} error, mean ± spread (%)")
+            ax.set_title(f"{impact}: {key} against the reference")
             ax.grid(True, which="both", alpha=0.3)
-        row[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
+        row[1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig.tight_layout()
     fig.savefig(path)
 
