@@ -224,3 +224,20 @@ def test_transfer_matches_predict_depth_to_the_bit():
     assert [float(line.split(",")[1]) for line in out.splitlines()[1:]] == list(ours)
     with pytest.raises(ValueError, match="from-diameter"):
         gi.transfer(model, 0.02)
+
+
+def test_long_work_releases_the_gil():
+    """While predict runs in a thread, the main thread keeps running Python: with the GIL held
+    throughout it would not get a turn until the call returned."""
+    import threading
+    model = gi.Model(OSCILLATOR)
+    speeds = np.linspace(0.5, 10.0, 300_000)
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (gi.predict(model, speeds), done.set()))
+    worker.start()
+    turns = 0
+    while not done.is_set():
+        turns += 1
+        done.wait(0.001)
+    worker.join()
+    assert turns > 20
