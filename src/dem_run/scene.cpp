@@ -216,7 +216,8 @@ const std::vector<RunProfile>& run_profiles() {
   static const std::vector<RunProfile> profiles = {
       {"fast",
        "E / 30 in the impact, 10 steps per contact, 2 ms after a halt (the paper-D10 impact at "
-       "5 m/s: 6.9 CPU min against ~3 h for the careful run; docs/benchmarks.md)",
+       "5 m/s in ~7 CPU min, its depth +0.8 % and t_stop -1.1 % from the careful run's over 3 "
+       "perturbed runs; docs/benchmarks.md, \"DEM work-precision\")",
        {"run.softening=30", "run.steps_per_contact=10", "run.after_halt=2e-3"}}};
   return profiles;
 }

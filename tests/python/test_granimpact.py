@@ -167,6 +167,15 @@ def test_run_dem_returns_the_trace_it_writes(dem_dir):
     assert any(s["stage"] == "bed" for s in seen)
 
 
+def test_a_numerical_failure_raises_runtime_error(dem_dir):
+    """The overlap guard at its tightest and a coarse step at 30 m/s: the engine stops at its first
+    step, as dem_run does with exit 3."""
+    with pytest.raises(RuntimeError, match="numerical failure"):
+        gi.run_dem("small", speeds=[30.0], threads=1, bed=dem_dir / "bed.h5",
+                   output=dem_dir / "guard", set={"run.t_max": 0.002, "run.max_overlap": 0.001,
+                                                  "run.steps_per_contact": 10})
+
+
 INTERRUPTED = """
 import os, sys, granimpact as gi
 def progress(p):
