@@ -119,7 +119,8 @@ def import_trace(args):
     write_summary({"impact": args.impact, "setting": args.setting, "k": args.k,
                    "overrides": SETTINGS[args.setting][0], "v0": float(meta["v0"]),
                    "depth": float(meta["depth"]), "t_stop": float(meta["t_stop"]),
-                   "ended": meta.get("ended"), "wall_seconds": float(meta["wall_seconds"]),
+                   "ended": meta.get("ended"), "wall_seconds": None,  # threads and load not known
+                   "recorded_wall_seconds": float(meta["wall_seconds"]),
                    "cpu_seconds": None, "source": os.path.relpath(args.csv, ROOT),
                    "z_grid": GRID, "z": [round(float(x), 9) for x in np.interp(grid, t, z)]})
 
@@ -233,14 +234,16 @@ def report(args):
                 continue
             e = ensemble(runs[impact][name], ref, z_ref)
             points.setdefault(impact, []).append((name, e))
+            def pm(x, spec):  # mean ± spread in %, the mean alone for one draw
+                return (format(100 * x[0], spec) + (f" ± {100 * x[1]:.2f}" if e["n"] > 1 else ""))
+
             def cell(x, scale, spec):
                 return "–" if x is None else format(x[0] * scale, spec)
 
             lines.append(f"| {SETTINGS[name][1]} | {e['n']} | {cell(e['cpu'], 1 / 60, '.1f')} | "
                          f"{cell(e['wall'], 1 / 60, '.1f')} | {cell(e['steps'], 1, '.0f')} | "
-                         f"{100 * e['depth'][0]:+.2f} ± {100 * e['depth'][1]:.2f}"
-                         f" | {100 * e['t_stop'][0]:+.2f} ± {100 * e['t_stop'][1]:.2f} | "
-                         f"{100 * e['z'][0]:.2f} ± {100 * e['z'][1]:.2f} |")
+                         f"{pm(e['depth'], '+.2f')} | {pm(e['t_stop'], '+.2f')} | "
+                         f"{pm(e['z'], '.2f')} |")
     text = "\n".join(lines).lstrip("\n") + "\n"
     if args.table:
         with open(args.table, "w") as f:
