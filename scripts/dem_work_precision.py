@@ -125,6 +125,14 @@ def import_trace(args):
                    "z_grid": GRID, "z": [round(float(x), 9) for x in np.interp(grid, t, z)]})
 
 
+def record_failure(impact, name, k, log_path):
+    """A draw the engine stopped (exit 3): its message, kept as the setting's result."""
+    with open(log_path) as f:
+        lines = [line.strip() for line in f if "numerical failure" in line]
+    write_summary({"impact": impact, "setting": name, "k": k, "overrides": SETTINGS[name][0],
+                   "failed": lines[-1] if lines else "dem_run exit 3"})
+
+
 def run_one(bed, impact, name, k, work, log):
     scene, v0 = IMPACTS[impact]
     out = os.path.join(work, impact, f"{name}-k{k}")
@@ -140,6 +148,8 @@ def run_one(bed, impact, name, k, work, log):
         p.returncode = os.waitstatus_to_exitcode(status)
     if p.returncode != 0:
         log(f"{impact} {name} k={k}: dem_run exit {p.returncode} (see {out}/dem_run.log)")
+        if p.returncode == 3:  # the engine refused the setting (a numerical failure): a result too
+            record_failure(impact, name, k, os.path.join(out, "dem_run.log"))
         return
     files = glob.glob(os.path.join(out, "impact-v*.h5"))
     s = summarise(files[0], impact, name, k, usage.ru_utime + usage.ru_stime)
@@ -232,6 +242,12 @@ def report(args):
         for name in SETTINGS:
             if name not in runs[impact]:
                 continue
+            failed = [s for s in runs[impact][name] if "failed" in s]
+            if failed:
+                lines.append(f"| {SETTINGS[name][1]} | {len(failed)} | stopped by the engine in "
+                             f"{len(failed)} of {len(runs[impact][name])} runs: "
+                             f"{failed[0]['failed'].replace('|', '/')} | | | | | |")
+                continue
             e = ensemble(runs[impact][name], ref, z_ref)
             points.setdefault(impact, []).append((name, e))
             def pm(x, spec):  # mean ± spread in %, the mean alone for one draw
@@ -271,6 +287,7 @@ def figure(points, path):
                 mean, spread = e[key]
                 ax.errorbar(e["cpu"][0] / 60, 100 * mean, yerr=100 * spread,
                             xerr=e["cpu"][1] / 60, fmt="o", capsize=3,
+                            color=f"C{list(SETTINGS).index(name) % 10}",
                             label=f"{name} ({e['n']} run{'s' if e['n'] > 1 else ''})")
             ax.axhspan(-target, target, color="grey", alpha=0.15, lw=0)
             ax.axhline(0.0, color="black", lw=0.8)

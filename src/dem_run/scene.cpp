@@ -217,8 +217,9 @@ const std::vector<RunProfile>& run_profiles() {
       {"fast",
        "E / 30 in the impact, 10 steps per contact, 2 ms after a halt (the paper-D10 impact at "
        "5 m/s in ~7 CPU min, its depth +0.8 % and t_stop -1.1 % from the careful run's over 3 "
-       "perturbed runs; at 1 m/s the depth holds but t_stop, a slow creep to rest, comes 16-33 % "
-       "late; docs/benchmarks.md, \"DEM work-precision\")",
+       "perturbed runs; at 1 m/s the depth holds but t_stop, a slow creep to rest, comes 21 % "
+       "late; it cannot carry the D5 ball at 10 m/s (grains overlap beyond the guard); "
+       "docs/benchmarks.md, \"DEM work-precision\")",
        {"run.softening=30", "run.steps_per_contact=10", "run.after_halt=2e-3"}}};
   return profiles;
 }
