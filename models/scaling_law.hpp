@@ -19,6 +19,7 @@
 //    log D) to models of the same family calibrated at two or more diameters (same grains and
 //    projectile density); sizes only.
 
+#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
@@ -29,6 +30,11 @@
 #include "models/poncelet_model.hpp"
 
 namespace gi::models {
+
+// The volume of a sphere of diameter d (m^3): a projectile's density is its mass over this.
+inline double sphere_volume(double d) {
+  return std::numbers::pi * d * d * d / 6.0;
+}
 
 // What a law needs of an impact: the projectile and the grains.
 struct ImpactSetup {

@@ -30,9 +30,10 @@ import time
 import h5py
 import numpy as np
 
+from paper_report import attr, read_commented_csv
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(ROOT, "data", "reference", "work-precision")
-E_GLASS = 6.47e10  # Pa: the paper's glass (data/scenes/paper-D10.toml)
 GRID = 1e-4  # s: z(t) kept every 0.1 ms
 
 # The impacts of the diagram: (scene, v0).
@@ -42,7 +43,7 @@ IMPACTS = {"D10-v5": ("paper-D10", 5.0), "D10-v1": ("paper-D10", 1.0), "D5-v10":
 def setting(softening=1.0, steps_per_contact=None, adaptive=False, after_halt=None):
     sets = []
     if softening != 1.0:
-        sets.append(f"materials.glass.youngs_modulus={E_GLASS / softening!r}")
+        sets.append(f"run.softening={softening!r}")
     if steps_per_contact is not None:
         sets.append(f"run.steps_per_contact={steps_per_contact}")
     if adaptive:
@@ -75,15 +76,6 @@ def summary_path(impact, name, k):
     return os.path.join(DATA, impact, f"{name}-k{k}.json")
 
 
-def attr(f, key):
-    v = f.attrs[key]
-    if isinstance(v, bytes):
-        return v.decode()
-    if isinstance(v, np.ndarray):
-        return v.item() if v.size == 1 else v.tolist()
-    return v.item() if hasattr(v, "item") else v
-
-
 def summarise(h5_path, impact, name, k, cpu_seconds):
     with h5py.File(h5_path, "r") as f:
         t, z = f["trace/t"][:], f["trace/z"][:]
@@ -106,15 +98,9 @@ def write_summary(s):
 def import_trace(args):
     """A run made before (a block-mean CSV with '# key=value' lines, as data/reference/paper
     keeps them) as draw k of a setting; its CPU time is not known (only its wall time)."""
-    meta, rows = {}, []
-    with open(args.csv) as f:
-        for line in f:
-            if line.startswith("#"):
-                key, _, value = line[1:].strip().partition("=")
-                meta[key] = value
-            elif line[0].isdigit():
-                rows.append([float(x) for x in line.split(",")[:2]])
-    t, z = np.array([[0.0, 0.0]] + rows).T  # z = 0 at first contact
+    meta, columns = read_commented_csv(args.csv)
+    rows = list(zip(columns["t"], columns["z"]))
+    t, z = np.array([(0.0, 0.0)] + rows, dtype=float).T  # z = 0 at first contact
     grid = np.arange(0.0, t[-1], GRID)
     write_summary({"impact": args.impact, "setting": args.setting, "k": args.k,
                    "overrides": SETTINGS[args.setting][0], "v0": float(meta["v0"]),

@@ -14,6 +14,7 @@ timings.csv as reproduce-paper writes them; missing parts are reported as missin
 """
 import argparse
 import csv
+import datetime
 import glob
 import json
 import math
@@ -1269,7 +1270,6 @@ def main():
         lines += [f"| {r['part']} | {r['item']} | {r['seconds']} | {r['finished']} |" for r in rows]
         lines.append("")
         if not a.reference:  # one run: from its first part's start to its last part's end
-            import datetime
             def at(r):
                 return datetime.datetime.strptime(r["finished"], "%Y-%m-%dT%H:%M:%SZ").timestamp()
             start = min(at(r) - float(r["seconds"]) for r in rows)

@@ -63,7 +63,7 @@ std::string bed_key(const Scene& scene);
 // The bed an impact starts from without preparing one: `given` (an HDF5 bed, or a text file of
 // x y z radius per line; checked against the scene), else the one this scene wrote to
 // DIR/bed.h5 before (the same bed_key, its springs stored). nullopt when it has to be prepared.
-// `bed_path` is where the bed is, or where a prepared one goes; `reused` says it came from DIR.
+// `path` is where the bed is, or where a prepared one goes; `reused` says it came from DIR.
 struct FoundBed {
   std::optional<Bed> bed;
   std::string path;

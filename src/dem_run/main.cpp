@@ -134,13 +134,6 @@ ImpactLayout impact_layout(std::size_t particles, const Scene& scene, std::size_
   return {side_by_side, std::max(1, std::min(cap, threads / side_by_side))};
 }
 
-void check_speeds(const std::vector<double>& speeds) {
-  for (double v0 : speeds)
-    if (!(v0 > 0.0 && v0 <= kFastestImpact))
-      throw InputError("--speeds", "", fmt::format("{}", v0),
-                       "expected impact speeds in (0, 1e3] m/s");
-}
-
 std::string hours(double seconds) {
   if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
   if (seconds < 7200.0) return fmt::format("{:.0f} min", seconds / 60.0);
@@ -274,11 +267,9 @@ int run(const Arguments& a) {
   if (a.engine != "dem" && a.engine != "lammps")
     throw InputError("--engine", "", a.engine, "expected dem or lammps");
   const Scene scene = load_scene(a.scene, a.overrides, a.profile);
-  if (!scene.profile.empty() && !a.quiet)
-    for (const auto& p : run_profiles())
-      if (p.name == scene.profile)
-        std::cerr << "dem_run: profile " << p.name << ": " << p.description << '\n';
-  if (!a.speeds.empty()) check_speeds(a.speeds);  // the scene's own speeds: parse_scene
+  if (const RunProfile* p = find_run_profile(scene.profile); p && !a.quiet)
+    std::cerr << "dem_run: profile " << p->name << ": " << p->description << '\n';
+  if (!a.speeds.empty()) check_speeds(a.speeds, "--speeds");  // the scene's own speeds: parse_scene
   const int threads = scene.thread_count(a.threads);
   const bool chatty = !a.quiet && isatty(STDERR_FILENO);
   const std::filesystem::path dir = a.output.empty() ? scene.output.directory : a.output;
@@ -375,7 +366,7 @@ int run(const Arguments& a) {
       else
         std::cerr << "\r\033[K" << text(v0, p) << std::flush;
     };
-    const std::string stem = (dir / (impact_name(v0))).string();
+    const std::string stem = (dir / impact_name(v0)).string();
     const CheckpointOptions cp{stem + ".checkpoint", a.checkpoint_every, a.stop_at, a.resume,
                                &stop_requested};
     const ImpactResult r = run_impact(scene, bed.grains, springs, v0, per_impact, progress, cp);

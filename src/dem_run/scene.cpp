@@ -215,13 +215,26 @@ dem::MaterialTable Scene::impact_material_table() const {
 const std::vector<RunProfile>& run_profiles() {
   static const std::vector<RunProfile> profiles = {
       {"fast",
-       "E / 30 in the impact, 10 steps per contact, 2 ms after a halt (the paper-D10 impact at "
-       "5 m/s in ~7 CPU min, its depth +0.8 % and t_stop -1.1 % from the careful run's over 3 "
-       "perturbed runs; at 1 m/s the depth holds but t_stop, a slow creep to rest, comes 21 % "
-       "late; it cannot carry the D5 ball at 10 m/s (grains overlap beyond the guard); "
-       "docs/benchmarks.md, \"DEM work-precision\")",
+       "E / 30 in the impact, 10 steps per contact, 2 ms after a halt; its cost, its errors and "
+       "where it does not hold (slow stops, the fastest impacts): docs/benchmarks.md, \"DEM "
+       "work-precision\"",
        {"run.softening=30", "run.steps_per_contact=10", "run.after_halt=2e-3"}}};
   return profiles;
+}
+
+const RunProfile* find_run_profile(std::string_view name) {
+  for (const auto& p : run_profiles())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void check_speeds(const std::vector<double>& speeds, const std::string& option) {
+  for (double v0 : speeds)
+    if (!(v0 > 0.0 && v0 <= kFastestImpact)) {
+      std::ostringstream v;
+      v << v0;
+      throw InputError(option, "", v.str(), "expected impact speeds in (0, 1e3] m/s");
+    }
 }
 
 int Scene::thread_count(int requested) const {
@@ -710,13 +723,13 @@ Scene load_scene(const std::string& path_or_preset, const std::vector<std::strin
   std::stringstream text;
   text << in.rdbuf();
   if (profile.empty()) return parse_scene(text.str(), path, overrides);
-  std::vector<std::string> all;
-  std::string names;
-  for (const auto& p : run_profiles()) {
-    names += (names.empty() ? "" : ", ") + std::string(p.name);
-    if (p.name == profile) all = p.overrides;
+  const RunProfile* chosen = find_run_profile(profile);
+  if (!chosen) {
+    std::string names;
+    for (const auto& p : run_profiles()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+    throw InputError("--profile", "", profile, "expected one of: " + names);
   }
-  if (all.empty()) throw InputError("--profile", "", profile, "expected one of: " + names);
+  std::vector<std::string> all = chosen->overrides;
   all.insert(all.end(), overrides.begin(), overrides.end());
   Scene scene = parse_scene(text.str(), path, all);
   scene.profile = profile;

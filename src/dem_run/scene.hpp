@@ -121,6 +121,10 @@ void check_particles(const Scene& scene, const std::vector<dem::ParticleSpec>& p
 
 Scene parse_scene(const std::string& text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
+// Impact speeds given beside a scene (dem_run --speeds, the Python module): each in
+// (0, kFastestImpact] m/s, else an InputError naming `option` (the scene's own: parse_scene).
+void check_speeds(const std::vector<double>& speeds, const std::string& option);
+
 // Named sets of overrides that cheapen an impact, measured against the careful reference
 // (docs/benchmarks.md, "DEM work-precision"); never the default.
 struct RunProfile {
@@ -128,6 +132,7 @@ struct RunProfile {
   std::vector<std::string> overrides;
 };
 const std::vector<RunProfile>& run_profiles();
+const RunProfile* find_run_profile(std::string_view name);  // nullptr when there is none
 
 // Reads a file, or a preset name from data/scenes/. A `profile` (run_profiles) applies its
 // overrides before `overrides`, which win; the scene records its name.

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <set>
 #include <sstream>
 
 #include "models/form_registry.hpp"
+#include "models/scaling_law.hpp"
 #include "src/io/input_error.hpp"
 
 namespace gi::io {
@@ -353,7 +353,7 @@ nlohmann::ordered_json projectile_to_json(double diameter, double mass) {
   return {{"note",
            "the calibrated projectile (a sphere): what predict_depth --to-diameter scales from"},
           {"diameter", diameter},
-          {"density", mass / (std::numbers::pi * diameter * diameter * diameter / 6.0)}};
+          {"density", mass / models::sphere_volume(diameter)}};
 }
 
 nlohmann::ordered_json document_to_json(const ModelDocument& document) {

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "models/form_registry.hpp"
 #include "src/io/input_error.hpp"
 #include "src/io/parse_number.hpp"
 
@@ -66,6 +67,15 @@ std::string printable(std::string_view text, std::size_t limit) {
     }
   }
   return out;
+}
+
+void check_names(std::span<const std::string> given, std::span<const std::string_view> known,
+                 std::string_view option, std::string_view what) {
+  for (const auto& g : given)
+    if (std::find(known.begin(), known.end(), g) == known.end())
+      throw InputError(
+          option, "", g,
+          "unknown " + std::string(what) + "; expected one of: " + models::join_names(known));
 }
 
 double parse_option_number(std::string_view option, std::string_view text) {

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -28,6 +29,11 @@ int run_tool(std::string_view tool, const std::function<int()>& body);
 // A number given on the command line: the whole text must be one finite number ("" or "1.5x"
 // or "nan" is an InputError naming the option).
 double parse_option_number(std::string_view option, std::string_view text);
+
+// Names given for an option, each one of `known` (a registry's names): else an InputError naming
+// the option, the name and the list ("unknown form; expected one of: ...").
+void check_names(std::span<const std::string> given, std::span<const std::string_view> known,
+                 std::string_view option, std::string_view what);
 
 // The text made fit for one terminal line: control characters and bytes that are not UTF-8
 // shown as \xNN, newlines as spaces, and at most `limit` bytes (an ellipsis marks the cut).

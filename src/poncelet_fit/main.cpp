@@ -66,23 +66,15 @@ void list_forms() {
   }
 }
 
-std::vector<std::string> checked_forms(const std::vector<std::string>& given,
-                                       std::span<const std::string_view> known,
-                                       const char* option) {
-  for (const auto& g : given)
-    if (std::find(known.begin(), known.end(), g) == known.end())
-      throw InputError(option, "", g,
-                       "unknown form; expected one of: " + gi::models::join_names(known));
-  return given;
-}
-
 int run(const Arguments& a, const std::vector<std::string>& command) {
   const auto start = std::chrono::steady_clock::now();
   gi::fitting::FitOptions options = a.options;
   options.route = a.route == "force" ? gi::fitting::Route::force : gi::fitting::Route::trajectory;
   for (const auto& e : options.validate()) throw InputError("--" + e);
-  const auto h_forms = checked_forms(a.h_forms, gi::models::velocity_drag_forms(), "--h");
-  const auto f_forms = checked_forms(a.f_forms, gi::models::depth_resistance_forms(), "--f");
+  gi::io::check_names(a.h_forms, gi::models::velocity_drag_forms(), "--h", "form");
+  gi::io::check_names(a.f_forms, gi::models::depth_resistance_forms(), "--f", "form");
+  const auto& h_forms = a.h_forms;
+  const auto& f_forms = a.f_forms;
   if (a.traces.empty()) throw InputError("no trace given; pass one or more files (see --help)");
   if (!a.output.empty()) gi::io::check_output_file(a.output, "-o");
   if (!a.plot_dir.empty()) gi::io::make_output_directory(a.plot_dir, "--plot");

@@ -296,6 +296,11 @@ int main(int argc, char** argv) {
   uehara->add_option("--rho-p", a.rho_p, "projectile density, kg/m^3");
   uehara->add_option("--rho-g", a.rho_g, "grain density, kg/m^3");
   uehara->add_option("--diameter", a.diameter, "projectile diameter, m");
+  std::vector<std::string> laws;  // the registry's, and the fitted law
+  for (const auto& law : gi::models::scaling_laws()) laws.emplace_back(law.name);
+  std::string law_names;
+  for (const auto& l : laws) law_names += (law_names.empty() ? "" : ", ") + l;
+  laws.emplace_back("fitted");
   auto* scale = app.add_option_group("Another projectile",
                                      "carry the model to another sphere by a scaling law before "
                                      "predicting (docs/poncelet-fit.md)");
@@ -304,9 +309,10 @@ int main(int argc, char** argv) {
                     "its density, kg/m^3 (default: the calibrated projectile's)");
   scale
       ->add_option("--law", a.law,
-                   "katsuragi-durian, uehara, or fitted (per-parameter size "
-                   "exponents from --law-model calibrations)")
-      ->check(CLI::IsMember({"katsuragi-durian", "uehara", "fitted"}))
+                   law_names +
+                       ", or fitted (per-parameter size exponents from --law-model "
+                       "calibrations)")
+      ->check(CLI::IsMember(laws))
       ->capture_default_str();
   scale->add_option("--law-model", a.law_models,
                     "with --law fitted: a calibration of the same family at another diameter "

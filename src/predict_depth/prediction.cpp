@@ -6,7 +6,6 @@
 #include <cmath>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -226,8 +225,7 @@ TransferResult transfer_model(const models::PonceletModel& model,
         "\"projectile\" (give --from-diameter)");
   if (!(d1 > 0.0 && d1 <= 1e3))
     throw std::invalid_argument(fmt::format("--to-diameter = {}: expected (0, 1e3] m", d1));
-  const double volume = std::numbers::pi * d0 * d0 * d0 / 6.0;
-  const double rho = model.mass / volume;
+  const double rho = model.mass / models::sphere_volume(d0);
   const double rho1 = request.to_density > 0.0 ? request.to_density : rho;
   if (!(rho1 > 0.0 && rho1 <= 1e6))
     throw std::invalid_argument(fmt::format("--to-density = {}: expected (0, 1e6] kg/m^3", rho1));
@@ -262,9 +260,11 @@ TransferResult transfer_model(const models::PonceletModel& model,
     out.summary = fmt::format("fitted law over {} diameters: {}", diameters.size(), exps);
   } else {
     const models::ScalingLaw* law = models::find_scaling_law(request.law);
-    if (!law)
-      throw std::invalid_argument("--law = " + request.law +
-                                  ": expected katsuragi-durian, uehara or fitted");
+    if (!law) {
+      std::string names;
+      for (const auto& l : models::scaling_laws()) names += std::string(l.name) + ", ";
+      throw std::invalid_argument("--law = " + request.law + ": expected " + names + "or fitted");
+    }
     const models::ScaleFactors s = law->factors(from, to);
     auto t = models::transfer(model, covariance, from, to, s);
     out.model = std::move(t.model);

@@ -305,14 +305,8 @@ FitResult fit(const py::list& items, std::vector<std::string> h, std::vector<std
   options.global.seed = seed;
   options.rtol = rtol;
   if (const auto problems = options.validate(); !problems.empty()) throw InputError::all(problems);
-  auto known = [](const std::vector<std::string>& given, auto names, const char* key) {
-    for (const auto& g : given)
-      if (std::find(names.begin(), names.end(), g) == names.end())
-        throw InputError(key, "", g,
-                         "unknown form; expected one of: " + gi::models::join_names(names));
-  };
-  known(h, gi::models::velocity_drag_forms(), "h");
-  known(f, gi::models::depth_resistance_forms(), "f");
+  gi::io::check_names(h, gi::models::velocity_drag_forms(), "h", "form");
+  gi::io::check_names(f, gi::models::depth_resistance_forms(), "f", "form");
   if (mass && !gi::models::kMassRange.contains(*mass))
     throw InputError("mass", "", fmt_number(*mass),
                      "expected " + gi::models::describe(gi::models::kMassRange, "kg"));
@@ -374,9 +368,7 @@ py::list run_dem(const std::string& scene_name,
     throw InputError("checkpoint_every", "", fmt_number(checkpoint_every),
                      "expected seconds >= 0 (0: never)");
   const std::vector<double> speeds = speeds_given ? *speeds_given : scene.projectile.speeds;
-  for (double v0 : speeds)
-    if (!(v0 > 0.0 && v0 <= kFastestImpact))
-      throw InputError("speeds", "", fmt_number(v0), "expected impact speeds in (0, 1e3] m/s");
+  check_speeds(speeds, "speeds");
   const int threads = scene.thread_count(threads_given);
   const std::filesystem::path dir = output ? path_text(*output) : scene.output.directory;
   gi::io::make_output_directory(dir, output ? "output" : "output.directory");

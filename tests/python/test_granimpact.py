@@ -131,19 +131,21 @@ def test_a_short_fuzz_of_the_bindings_raises_only_python_errors():
     junk = [None, "", "x", -1, 0, 1e308, float("nan"), float("inf"), [], {}, [1, "a"],
             {"form": None}, np.zeros((2, 2, 2)), np.array(["a"]), object()]
     model = gi.Model(OSCILLATOR)
-    calls = 0
+    rejected = [0] * 6  # per binding; any other exception fails the test, a crash ends it
     for _ in range(300):
         a, b = junk[rng.integers(len(junk))], junk[rng.integers(len(junk))]
-        for call in (lambda: gi.Model(a), lambda: gi.predict(model, a),
+        for k, call in enumerate((lambda: gi.Model(a), lambda: gi.predict(model, a),
                      lambda: gi.trajectory(model, 1.0, a), lambda: gi.fit([a]),
                      lambda: gi.fit([{"t": a, "z": b, "mass": M}]),
-                     lambda: gi.Model({"model": {**OSCILLATOR, "h": a}})):
-            calls += 1
+                     lambda: gi.Model({"model": {**OSCILLATOR, "h": a}}))):
             try:
                 call()
-            except (ValueError, TypeError):
+            except ValueError:
+                rejected[k] += 1
+            except TypeError:  # a Python type the binding does not convert
                 pass
-    assert calls == 1800
+    # Every binding's own checks see the junk (a ValueError), not only pybind11's casts.
+    assert all(n > 0 for n in rejected), rejected
 
 
 # The DEM: a short impact on the small scene (its bed is prepared once, ~25 s, then reused).
