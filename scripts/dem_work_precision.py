@@ -68,7 +68,9 @@ SETTINGS = {
     "E30-s20": (setting(30, 20, after_halt=2e-3), "E / 30, 20 steps per contact"),
     "E30-s10": (setting(30, 10, after_halt=2e-3), "E / 30, 10 steps per contact"),
     "E10-s20-tail5": (setting(10, 20), "E / 10, 20 steps per contact, 5 ms after a halt"),
+    "fast": ([], "dem_run --profile fast (E / 30, less at the fastest impacts; 10 steps per contact)"),
 }
+PROFILES = {"fast": "fast"}  # settings that are a named dem_run profile (dem_run --profile)
 REFERENCES = ("careful", "study")  # the first an impact has: the careful run, else the study's
 
 
@@ -81,7 +83,8 @@ def summarise(h5_path, impact, name, k, cpu_seconds):
         t, z = f["trace/t"][:], f["trace/z"][:]
         grid = np.arange(0.0, t[-1], GRID)
         s = {key: attr(f, key) for key in ("v0", "depth", "t_stop", "ended", "dt", "dt_mode",
-                                             "steps", "wall_seconds", "particles", "code_version")}
+                                             "steps", "wall_seconds", "particles", "code_version",
+                                             "profile", "softening")}
     s.update(impact=impact, setting=name, k=k, overrides=SETTINGS[name][0], cpu_seconds=cpu_seconds,
              z_grid=GRID, z=[round(float(x), 9) for x in np.interp(grid, t, z)])
     return s
@@ -126,6 +129,8 @@ def run_one(bed, impact, name, k, work, log):
     speed = v0 * (1.0 + 1e-6 * k)
     cmd = [os.path.join(ROOT, "build", "bin", "dem_run"), scene, "--bed", bed, "-o", out, "-j", "1",
            "--speeds", repr(speed), "--resume", "--checkpoint-every", "300", "--log-every", "60"]
+    if name in PROFILES:
+        cmd += ["--profile", PROFILES[name]]
     for s in SETTINGS[name][0]:
         cmd += ["--set", s]
     with open(os.path.join(out, "dem_run.log"), "a") as err:

@@ -165,7 +165,7 @@ dem::Engine impact_engine(const Scene& scene, const std::vector<dem::ParticleSpe
   projectile =
       dem::add_projectile(ps, 0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * scene.projectile.diameter,
                           scene.projectile_material, v0, 0.0);
-  dem::Engine e(scene.impact_material_table(), scene.walls(), ps,
+  dem::Engine e(scene.impact_material_table(v0), scene.walls(), ps,
                 scene.engine_settings(v0, threads));
   if (!springs.empty()) {
     try {
@@ -341,7 +341,7 @@ ImpactPlan plan_impact(const Scene& scene, const std::vector<dem::ParticleSpec>&
     ps.push_back({{}, {}, {}, 0.5 * scene.projectile.diameter, scene.projectile_material});
     plan.dt = scene.run.dt > 0.0
                   ? scene.run.dt
-                  : dem::Engine::automatic_time_step(scene.impact_material_table(), scene.walls(),
+                  : dem::Engine::automatic_time_step(scene.impact_material_table(v0), scene.walls(),
                                                      ps, v0, scene.run.steps_per_contact);
   } else {
     std::uint32_t projectile = 0;

@@ -195,7 +195,7 @@ Deck write_impact_deck(const Scene& scene, const std::vector<dem::ParticleSpec>&
   const std::uint32_t proj =
       dem::add_projectile(ps, 0.5 * scene.box_x, 0.5 * scene.box_y, 0.5 * scene.projectile.diameter,
                           scene.projectile_material, v0, 0.0);
-  const dem::MaterialTable table = scene.impact_material_table();
+  const dem::MaterialTable table = scene.impact_material_table(v0);
   // The same step and skin as run_impact's engine.
   const dem::Engine probe(table, scene.walls(), ps, scene.engine_settings(v0, 1));
   d.dt = probe.dt();

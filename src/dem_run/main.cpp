@@ -270,6 +270,13 @@ int run(const Arguments& a) {
   if (const RunProfile* p = find_run_profile(scene.profile); p && !a.quiet)
     std::cerr << "dem_run: profile " << p->name << ": " << p->description << '\n';
   if (!a.speeds.empty()) check_speeds(a.speeds, "--speeds");  // the scene's own speeds: parse_scene
+  if (scene.run.softening_overlap > 0.0 && !scene.explicit_particles() && !a.quiet)
+    for (double v0 : a.speeds.empty() ? scene.projectile.speeds : a.speeds)
+      if (const double s = scene.impact_softening(v0); s < scene.run.softening)
+        std::cerr << fmt::format(
+            "dem_run: v0 = {:g} m/s: E / {:.3g} in the impact (at E / {:g} a grain struck at v0 "
+            "would overlap by more than {:g} % of its radius)\n",
+            v0, s, scene.run.softening, 100.0 * scene.run.softening_overlap);
   const int threads = scene.thread_count(a.threads);
   const bool chatty = !a.quiet && isatty(STDERR_FILENO);
   const std::filesystem::path dir = a.output.empty() ? scene.output.directory : a.output;

@@ -60,6 +60,7 @@ void write_impact(const std::string& path, const ImpactResult& r, const Scene& s
     h5::write_attribute(file, "scene", scene.text);
     h5::write_attribute(file, "scene_source", scene.source);
     h5::write_attribute(file, "profile", scene.profile.empty() ? "none" : scene.profile);
+    h5::write_attribute(file, "softening", scene.impact_softening(r.v0));
     h5::write_attribute(file, "code_version", gi::version);
     h5::write_attribute(file, "bed", info.bed);
     h5::write_attribute(file, "bed_height", info.bed_height);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "dem/time_step.hpp"
 #include "src/io/input_error.hpp"
 
 namespace gi::dem_run {
@@ -206,19 +207,44 @@ dem::MaterialTable Scene::material_table() const {
   return dem::MaterialTable(materials);
 }
 
-dem::MaterialTable Scene::impact_material_table() const {
+double Scene::impact_softening(double v0) const {
+  if (!(run.softening_overlap > 0.0) || explicit_particles()) return run.softening;
+  // Head-on collision of the projectile with a free grain at rest: the peak overlap grows as
+  // s^(2/5) with the softening s (dem/time_step.hpp), so the largest s that keeps it at
+  // run.softening_overlap of the grain's radius follows in closed form. Both ends of the size
+  // range are tried (the fraction barely depends on the size) and the stricter one kept.
+  const dem::MaterialTable table = material_table();
+  const double E = table.pair(bed_material, projectile_material).effective_modulus;
+  const double rp = 0.5 * projectile.diameter;
+  const double mp = materials[projectile_material].density * std::numbers::pi / 6.0 *
+                    projectile.diameter * projectile.diameter * projectile.diameter;
+  double s = run.softening;
+  for (double d : {bed.diameter_min, bed.diameter_max}) {
+    if (!(d > 0.0)) continue;
+    const double r = 0.5 * d;
+    const double m = materials[bed_material].density * std::numbers::pi / 6.0 * d * d * d;
+    const double overlap =
+        dem::hertz_max_overlap(m * mp / (m + mp), r * rp / (r + rp), E, v0) / r;
+    s = std::min(s, std::pow(run.softening_overlap / overlap, 2.5));
+  }
+  return std::max(1.0, s);
+}
+
+dem::MaterialTable Scene::impact_material_table(double v0) const {
+  const double s = impact_softening(v0);
   auto soft = materials;
-  for (auto& m : soft) m.youngs_modulus /= run.softening;
+  for (auto& m : soft) m.youngs_modulus /= s;
   return dem::MaterialTable(soft);
 }
 
 const std::vector<RunProfile>& run_profiles() {
   static const std::vector<RunProfile> profiles = {
       {"fast",
-       "E / 30 in the impact, 10 steps per contact, 2 ms after a halt; its cost, its errors and "
-       "where it does not hold (slow stops, the fastest impacts): docs/benchmarks.md, \"DEM "
-       "work-precision\"",
-       {"run.softening=30", "run.steps_per_contact=10", "run.after_halt=2e-3"}}};
+       "E / 30 in the impact (less where a grain struck at v0 would overlap by more than 3 % of "
+       "its radius), 10 steps per contact, 2 ms after a halt; its cost, its errors and where it "
+       "does not hold (slow stops): docs/benchmarks.md, \"DEM work-precision\"",
+       {"run.softening=30", "run.softening_overlap=0.03", "run.steps_per_contact=10",
+        "run.after_halt=2e-3"}}};
   return profiles;
 }
 
@@ -466,10 +492,15 @@ Scene parse_scene(const std::string& text, const std::string& source,
              "overlaps)");
       sc.run.restore_springs = r.boolean("restore_springs", sc.run.restore_springs);
       sc.run.softening = r.bounded("softening", sc.run.softening, 1.0, 100.0, "(E divided by it)");
+      sc.run.softening_overlap = r.number("softening_overlap", sc.run.softening_overlap);
+      if (!(sc.run.softening_overlap == 0.0 ||
+            (sc.run.softening_overlap >= 1e-3 && sc.run.softening_overlap < sc.run.max_overlap)))
+        fail(source, "run.softening_overlap", sc.run.softening_overlap,
+             "expected 0 (off) or a fraction of a grain's radius in [1e-3, run.max_overlap)");
       r.finish(
           "dt, steps_per_contact, t_max, stop_ratio, hold, after_halt, threads, "
           "min_particles_per_thread, "
-          "coulomb_truncation, max_overlap, restore_springs, softening");
+          "coulomb_truncation, max_overlap, restore_springs, softening, softening_overlap");
     }
   });
   section([&] {

@@ -58,6 +58,10 @@ struct RunSpec {
   // The impact's Young's moduli divided by this (a shortcut: longer contacts, larger steps;
   // docs/dem-run.md). The bed keeps the scene's moduli: it is prepared, keyed and stored at them.
   double softening = 1.0;
+  // When > 0, each impact softens by at most the factor at which a bed grain struck head-on by
+  // the projectile at v0 would overlap it by this fraction of the grain's radius (Hertz), so
+  // that the fastest impacts soften less (Scene::impact_softening).
+  double softening_overlap = 0.0;
 };
 
 struct OutputSpec {
@@ -95,8 +99,11 @@ struct Scene {
   // none for explicit particles without a box).
   std::vector<dem::Wall> walls() const;
   dem::MaterialTable material_table() const;
-  // The impact's: every Young's modulus divided by run.softening.
-  dem::MaterialTable impact_material_table() const;
+  // The softening of the impact at v0: run.softening, lowered (not below 1) where
+  // run.softening_overlap asks for it.
+  double impact_softening(double v0) const;
+  // The impact's: every Young's modulus divided by impact_softening(v0).
+  dem::MaterialTable impact_material_table(double v0) const;
   std::string profile;  // the run profile that set some keys (load_scene), or empty
   // The engine settings of a run of this scene (time step, steps per contact, threads, sleeping,
   // truncation rule) for the fastest expected speed; every engine built for a scene uses these.

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include <string>
 
+#include "dem/time_step.hpp"
 #include "src/dem_run/bed.hpp"
 #include "src/dem_run/scene.hpp"
 #include "src/io/input_error.hpp"
@@ -76,6 +79,34 @@ TEST(Scene, DefaultsAndOverrides) {
   EXPECT_TRUE(a.engine_settings(5.0, 1).adaptive_dt);
 }
 
+// The fast profile softens each impact by at most 30, and by less where a grain struck head-on
+// by the projectile at v0 would overlap it beyond 3 % of its radius at E / 30: the softening it
+// picks puts that collision's Hertz peak overlap (an exact solution, dem/time_step.hpp) at 3 %.
+TEST(Scene, ImpactSofteningKeepsTheStruckGrainUnderItsOverlap) {
+  const Scene s = load_scene("paper-D5", {}, "fast");
+  EXPECT_DOUBLE_EQ(s.impact_softening(1.0), 30.0);
+  EXPECT_DOUBLE_EQ(s.impact_softening(5.0), 30.0);
+  const double v0 = 10.0, soft = s.impact_softening(v0);
+  EXPECT_LT(soft, 30.0);
+  EXPECT_GT(soft, 1.0);
+  EXPECT_LT(s.impact_softening(20.0), soft);  // faster: stiffer
+  const double E = s.impact_material_table(v0).pair(s.bed_material, s.projectile_material)
+                       .effective_modulus;
+  EXPECT_NEAR(E * soft, s.material_table().pair(0, 0).effective_modulus, 1e-6 * E * soft);
+  const double rp = 0.5 * s.projectile.diameter;
+  const double mp = s.materials[0].density * std::numbers::pi / 6.0 * std::pow(2.0 * rp, 3);
+  double largest = 0.0;
+  for (double d : {s.bed.diameter_min, s.bed.diameter_max}) {
+    const double r = 0.5 * d, m = s.materials[0].density * std::numbers::pi / 6.0 * d * d * d;
+    largest = std::max(largest, dem::hertz_max_overlap(m * mp / (m + mp), r * rp / (r + rp), E, v0) / r);
+  }
+  EXPECT_NEAR(largest, 0.03, 1e-12);
+  // Off (the default), the scene's softening holds at every speed.
+  EXPECT_DOUBLE_EQ(load_scene("paper-D5", {"run.softening=30"}).impact_softening(v0), 30.0);
+  // Where even real stiffness overlaps more, the impact runs at real stiffness.
+  EXPECT_DOUBLE_EQ(s.impact_softening(500.0), 1.0);
+}
+
 TEST(Scene, BedSleepSwitch) {
   const Scene on = parse_scene(kBase, "scene.toml");
   const Scene off = parse_scene(kBase, "scene.toml", {"bed.sleep=false"});
@@ -111,6 +142,8 @@ TEST(Scene, RejectsEachKindOfBadInput) {
       {{"sleep.enabled=3"}, "sleep.enabled"},          // wrong type
       {{"bed.sleep=\"no\""}, "bed.sleep = \"no\""},    // wrong type
       {{"run.max_overlap=0.7"}, "run.max_overlap"},    // beyond small strain
+      {{"run.softening_overlap=0.05"}, "run.softening_overlap"},  // not below the guard
+      {{"run.softening_overlap=-0.01"}, "run.softening_overlap"},
       {{"run.hold=2e-3", "run.after_halt=1e-3"}, "run.after_halt = 0.001"},  // shorter than hold
       {{"run.after_halt=-1.0"}, "run.after_halt"},                           // negative
   };

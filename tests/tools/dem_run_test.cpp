@@ -201,6 +201,39 @@ TEST_F(DemRun, PlanGivesTheHertzStepAndTheMeasuredCostWithoutWritingAnything) {
   EXPECT_NE(bad.err.find("expected impact speeds in (0, 1e3] m/s"), std::string::npos) << bad.err;
 }
 
+// --profile fast sets its keys, says so, and every impact file records the profile and the
+// softening that impact ran at: E / 30 where a struck grain stays under 3 % overlap, less above.
+TEST_F(DemRun, TheFastProfileIsRecordedWithEachImpactsSoftening) {
+  const std::string common = quoted(tool) + " small --set bed.grains=300 -j 1 -o " +
+                             quoted(dir_ / "fast") + " --set run.t_max=1e-4";
+  ASSERT_EQ(run_tool(common + " -q --prepare-only").status, 0);
+  const dem_run::Scene scene = dem_run::load_scene("small", {"bed.grains=300"}, "fast");
+  ASSERT_DOUBLE_EQ(scene.impact_softening(1.0), 30.0);
+  ASSERT_LT(scene.impact_softening(20.0), 30.0);
+  const auto r = run_tool(common + " --profile fast --speeds 1,20");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("profile fast"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("v0 = 20 m/s: E / "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("v0 = 1 m/s: E / "), std::string::npos) << r.err;
+  for (double v0 : {1.0, 20.0}) {
+    auto file = io::hdf5::open_read(
+        (dir_ / "fast" / ("impact-v" + std::to_string(static_cast<int>(v0)) + ".h5")).string());
+    ASSERT_TRUE(file) << v0;
+    EXPECT_EQ(io::hdf5::read_string_attribute(file, "profile"), "fast");
+    EXPECT_DOUBLE_EQ(io::hdf5::read_double_attribute(file, "softening"),
+                     scene.impact_softening(v0));
+  }
+  // Without a profile: "none", and the scene's softening (1).
+  const auto none = run_tool(quoted(tool) + " small --set bed.grains=300 -j 1 -q --speeds 1 " +
+                             "--set run.t_max=1e-4 --bed " + quoted(dir_ / "fast" / "bed.h5") +
+                             " -o " + quoted(dir_ / "plain"));
+  ASSERT_EQ(none.status, 0) << none.err;
+  auto plain = io::hdf5::open_read((dir_ / "plain" / "impact-v1.h5").string());
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(io::hdf5::read_string_attribute(plain, "profile"), "none");
+  EXPECT_DOUBLE_EQ(io::hdf5::read_double_attribute(plain, "softening"), 1.0);
+}
+
 TEST_F(DemRun, ABedWhoseSpringsDoNotBelongToItsGrainsIsRejectedWithTheFileAndKey) {
   const dem_run::Scene scene = dem_run::load_scene("small", {"bed.grains=300"});
   const dem_run::Bed bed = dem_run::prepare_bed(scene, 1, {});
