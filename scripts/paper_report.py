@@ -1073,6 +1073,63 @@ def transfer_table(out_dir, groups, summary, lines):
                  "it did not see.\n")
 
 
+def holdout_transfer_table(out_dir, holdout_dir, summary, lines):
+    """The scaling laws on balls neither calibration saw: reproduce-paper's
+    fit/holdout-NAME-SRC-LAW.csv (and -fitted.csv for a size alone) against the hold-out impacts
+    in HOLDOUT_DIR/NAME.json (dem_run --profile fast)."""
+    held = []
+    for path in sorted(glob.glob(os.path.join(holdout_dir, "*.json"))):
+        with open(path) as fh:
+            held.append((os.path.splitext(os.path.basename(path))[0], json.load(fh)))
+    if not held:
+        return
+    sources = [(f"{law} from {src}", f"{src}-{law}") for law in TRANSFER_LAWS
+               for src in ("D10", "D5")] + [("fitted from D10 and D5", "fitted")]
+    rows, failed, errors = [], [], {}
+    for name, h in held:
+        if "depth" not in h:
+            failed.append(f"{name} ({h.get('what', '')}: {h.get('failed', 'no result')})")
+            continue
+        rho = h["mass"] / (np.pi / 6 * h["diameter"] ** 3)
+        for label, key in sources:
+            path = os.path.join(out_dir, "fit", f"holdout-{name}-{key}.csv")
+            if not os.path.exists(path):
+                continue
+            with open(path) as fh:
+                r = next(csv.DictReader(fh), None)
+            if r is None or r["end"] != "stopped":
+                continue
+            dd = float(r["depth"]) / h["depth"] - 1
+            dt = float(r["t_stop"]) / h["t_stop"] - 1
+            sigma = [float(r[k]) / float(r["depth"]) for k in ("depth_sigma", "depth_form_sigma")
+                     if r.get(k)]
+            sigma = f" (σ {', '.join(f'{x:.1%}' for x in sigma)})" if sigma else ""
+            errors.setdefault(label, []).append(abs(dd))
+            rows.append(f"| {name} | {1e3 * h['diameter']:g} | {rho:.0f} | {h['v0']:g} | "
+                        f"{1e3 * h['depth']:.2f} | {1e3 * h['t_stop']:.1f} | {label} | "
+                        f"{1e3 * float(r['depth']):.2f} | {dd:+.1%}{sigma} | "
+                        f"{1e3 * float(r['t_stop']):.1f} | {dt:+.1%} |")
+            summary.setdefault("transfer_holdout", {}).setdefault(name, {})[label] = {
+                "depth_error": dd, "t_stop_error": dt}
+    if not rows and not failed:
+        return
+    lines += ["Transfer to balls neither calibration saw: DEM impacts of another size or density "
+              f"({os.path.relpath(holdout_dir, ROOT)}, `dem_run --profile fast`, whose own depth "
+              "bias is +0.8 % at D10 and 5 m/s) against each law carried from each calibration "
+              "(`predict_depth --to-diameter/--to-density --law`; the fitted law, per-parameter "
+              "size exponents from both calibrations, only for a change of size). "
+              "Δ: predicted / DEM − 1; σ: the fit's, then the form's (relative).\n",
+              "| hold-out | D (mm) | ρp (kg/m³) | v0 (m/s) | DEM depth (mm) | DEM t_stop (ms) | law "
+              "| depth (mm) | Δ depth | t_stop (ms) | Δ t_stop |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
+    if errors:
+        lines += ["", "Mean |Δ depth| over the hold-outs: " + "; ".join(
+            f"{label} {np.mean(e):.1%} ({len(e)})" for label, e in errors.items()) + "."]
+    if failed:
+        lines += ["", "Not compared (the DEM impact did not finish): " + "; ".join(failed) + "."]
+    lines.append("")
+
+
 def compare_study(ref_dir, groups, summary, lines):
     """Each impact against the committed study's (DIR/traces/LABEL-vV.csv headers): the shortcut's
     error over the sweep."""
@@ -1173,6 +1230,10 @@ def main():
     ap.add_argument("--compare", metavar="DIR",
                     help="compare every impact's depth and t_stop with the committed study in DIR "
                          "(its traces' headers), e.g. a --fast run against data/reference/paper")
+    ap.add_argument("--holdouts", metavar="DIR",
+                    help="hold-out impacts of the scaling laws (NAME.json; reproduce-paper's "
+                         "fit/holdout-NAME-*.csv predict them), e.g. "
+                         "data/reference/transfer-holdout")
     ap.add_argument("--traces-only", action="store_true",
                     help="only write the block-mean traces of OUT's HDF5 impacts into --reference "
                          "(what reproduce-paper fits), then stop")
@@ -1236,6 +1297,8 @@ def main():
                     "and no Poncelet form has a floor.\n")
         predictions(out, group, label, summary, lines)
     transfer_table(out, {"D10": d10, "D5": d5}, summary, lines)
+    if a.holdouts:
+        holdout_transfer_table(out, a.holdouts, summary, lines)
     if VERDICTS:
         table = ["## Where this run agrees with the paper and where it does not\n",
                  "| the paper | this run | criterion | verdict | a difference is |",

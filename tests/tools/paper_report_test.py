@@ -4,7 +4,10 @@ so for the smaller projectile", on synthetic depths whose slopes are known: log_
 power law's exponent, and large_h_departure agrees only when the smaller ball's upper-half slope
 falls clearly below 1/3 and below the larger ball's. Exits non-zero on a failure."""
 
+import json
 import math
+import os
+import tempfile
 
 import numpy as np
 
@@ -77,5 +80,28 @@ one = size([1.0, 2.0], [0.02, 0.025])
 one[0]["slope_large_H"] = math.nan
 v, summary, _ = verdict_of(one, size(H5, bent(H5, 3.0, 0.2)))
 check(v is None and "large_H_departure" not in summary, f"undetermined slope: {v}")
+
+# holdout_transfer_table: each law's prediction of a hold-out impact against its depth and t_stop,
+# the density read back from mass and diameter, a failed hold-out named, not compared.
+with tempfile.TemporaryDirectory() as tmp:
+    held, out = os.path.join(tmp, "held"), os.path.join(tmp, "out")
+    os.makedirs(held), os.makedirs(os.path.join(out, "fit"))
+    D, rho = 0.04, 3040.0
+    with open(os.path.join(held, "dense.json"), "w") as fh:
+        json.dump({"diameter": D, "mass": rho * math.pi / 6 * D ** 3, "v0": 2.0, "depth": 0.05,
+                   "t_stop": 0.08}, fh)
+    with open(os.path.join(held, "broken.json"), "w") as fh:
+        json.dump({"what": "a ball at the floor", "failed": "overlap guard"}, fh)
+    with open(os.path.join(out, "fit", "holdout-dense-D10-uehara.csv"), "w") as fh:
+        fh.write("v0,depth,t_stop,end,depth_sigma,depth_form_sigma\n2,0.055,0.06,stopped,0.0011,0.0022\n")
+    summary, lines = {}, []
+    pr.holdout_transfer_table(out, held, summary, lines)
+    e = summary["transfer_holdout"]["dense"]["uehara from D10"]
+    check(abs(e["depth_error"] - 0.1) < 1e-12 and abs(e["t_stop_error"] + 0.25) < 1e-12,
+          f"hold-out errors {e}")
+    row = [r for r in lines if r.startswith("| dense |")]
+    check(len(row) == 1 and "| 3040 |" in row[0] and "+10.0% (σ 2.0%, 4.0%)" in row[0]
+          and "-25.0%" in row[0], f"hold-out row {row}")
+    check(any("broken (a ball at the floor: overlap guard)" in r for r in lines), f"failed: {lines}")
 
 finish("paper_report_test")
