@@ -122,6 +122,41 @@ def record_failure(impact, name, k, log_path):
                    "failed": lines[-1] if lines else "dem_run exit 3"})
 
 
+def run_timed(cmd, log_path):
+    """Runs cmd with stdout and stderr appended to log_path; returns its exit status and the CPU
+    seconds it used (user + system)."""
+    with open(log_path, "a") as err:
+        p = subprocess.Popen(cmd, stdout=err, stderr=err)
+        _, status, usage = os.wait4(p.pid, 0)
+    return os.waitstatus_to_exitcode(status), usage.ru_utime + usage.ru_stime
+
+
+def run_queue(jobs, parallel, work):
+    """Runs work(job, log) for every job, `parallel` at a time (one thread each: independent
+    impacts scale better than threads inside one); log prints a timestamped line."""
+    todo, lock = list(jobs), threading.Lock()
+
+    def log(msg):
+        with lock:
+            print(f"{time.strftime('%H:%M:%S')} {msg}", flush=True)
+
+    log(f"{len(todo)} impacts to run, {parallel} at a time, one thread each")
+
+    def worker():
+        while True:
+            with lock:
+                if not todo:
+                    return
+                job = todo.pop(0)
+            work(job, log)
+
+    threads = [threading.Thread(target=worker) for _ in range(max(1, parallel))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
 def run_one(bed, impact, name, k, work, log):
     scene, v0 = IMPACTS[impact]
     out = os.path.join(work, impact, f"{name}-k{k}")
@@ -133,17 +168,14 @@ def run_one(bed, impact, name, k, work, log):
         cmd += ["--profile", PROFILES[name]]
     for s in SETTINGS[name][0]:
         cmd += ["--set", s]
-    with open(os.path.join(out, "dem_run.log"), "a") as err:
-        p = subprocess.Popen(cmd, stdout=err, stderr=err)
-        _, status, usage = os.wait4(p.pid, 0)
-        p.returncode = os.waitstatus_to_exitcode(status)
-    if p.returncode != 0:
-        log(f"{impact} {name} k={k}: dem_run exit {p.returncode} (see {out}/dem_run.log)")
-        if p.returncode == 3:  # the engine refused the setting (a numerical failure): a result too
+    status, cpu = run_timed(cmd, os.path.join(out, "dem_run.log"))
+    if status != 0:
+        log(f"{impact} {name} k={k}: dem_run exit {status} (see {out}/dem_run.log)")
+        if status == 3:  # the engine refused the setting (a numerical failure): a result too
             record_failure(impact, name, k, os.path.join(out, "dem_run.log"))
         return
     files = glob.glob(os.path.join(out, "impact-v*.h5"))
-    s = summarise(files[0], impact, name, k, usage.ru_utime + usage.ru_stime)
+    s = summarise(files[0], impact, name, k, cpu)
     write_summary(s)
     log(f"{impact} {name} k={k}: depth {1e3 * s['depth']:.3f} mm, t_stop {1e3 * s['t_stop']:.2f} ms,"
         f" {s['cpu_seconds'] / 60:.1f} CPU min")
@@ -152,27 +184,7 @@ def run_one(bed, impact, name, k, work, log):
 def run(args):
     todo = [(i, n, k) for i in args.impacts for n in args.settings for k in range(args.runs)
             if not os.path.exists(summary_path(i, n, k))]
-    lock = threading.Lock()
-
-    def log(msg):
-        with lock:
-            print(f"{time.strftime('%H:%M:%S')} {msg}", flush=True)
-
-    log(f"{len(todo)} impacts to run, {args.parallel} at a time, one thread each")
-
-    def worker():
-        while True:
-            with lock:
-                if not todo:
-                    return
-                job = todo.pop(0)
-            run_one(args.bed, *job, args.work, log)
-
-    threads = [threading.Thread(target=worker) for _ in range(args.parallel)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    run_queue(todo, args.parallel, lambda job, log: run_one(args.bed, *job, args.work, log))
 
 
 def load():
@@ -292,6 +304,12 @@ def figure(points, path):
     fig.savefig(path)
 
 
+def fail(message):
+    """Bad input: one line on stderr, exit status 2."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -318,11 +336,11 @@ def main():
     if args.command == "run":
         for name in args.settings:
             if name not in SETTINGS:
-                sys.exit(f"dem_work_precision.py: unknown setting {name!r}; expected one of "
+                fail(f"dem_work_precision.py: unknown setting {name!r}; expected one of "
                          f"{', '.join(SETTINGS)}")
         for name in args.impacts:
             if name not in IMPACTS:
-                sys.exit(f"dem_work_precision.py: unknown impact {name!r}; expected one of "
+                fail(f"dem_work_precision.py: unknown impact {name!r}; expected one of "
                          f"{', '.join(IMPACTS)}")
         run(args)
     elif args.command == "import":

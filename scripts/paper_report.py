@@ -506,7 +506,7 @@ def fig2_dynamics(d10, d5, out, summary, lines):
                      "(5–25 ms), then a small force.\n")
 
 
-def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
+def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines, container_dir=None, holdout_dir=None):
     lines.append("## Fig. 3: depth against the total drop height H = v0²/2g + d\n")
     if not (d10 or d5):
         lines.append("*(no impacts yet)*\n")
@@ -590,13 +590,124 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines):
                      "scales as D^x with x = " + ", ".join(
                          f"{e['x']:.2f} at {e['v0']:g} m/s" for e in size) +
                      " (Uehara: x = 2/3).")
+        between = size_exponents_between(d10, d5, holdout_dir) if holdout_dir else []
+        if between:
+            summary["size_exponent_between"] = between
+            lines.append("With the hold-out ball between them (D = 7.5 d_g, `dem_run --profile "
+                         "fast`): x = " + "; ".join(
+                             f"{e['x_small']:.2f} from 5 to 7.5 d_g and {e['x_large']:.2f} from "
+                             f"7.5 to 10 d_g at {e['v0']:g} m/s" for e in between) + ".")
+        lines.append("")
+        container = container_table(container_dir, rho_g, mu, summary, lines) if container_dir \
+            else None
+        if container is None:
+            kind = ("open: setup or physics (the container test, a deeper and a narrower bed, is "
+                    "not run yet: scripts/container_experiment.py)")
+        elif container["largest"] < CONTAINER_EFFECT:
+            kind = (f"physics: not the container ({container['text']})"
+                    + ("; x falls with the ball's size" if between and all(
+                        e["x_large"] < e["x_small"] for e in between) else ""))
+        else:
+            kind = f"setup: the container ({container['text']})"
         verdict("Uehara's D^(2/3) between the two projectile sizes",
                 "x = " + ", ".join(f"{e['x']:.2f}" for e in size) + " (d / H^(1/3) ∝ D^x)",
-                all(abs(e["x"] - 2 / 3) <= 0.1 for e in size), "every x within 0.1 of 2/3",
-                "open: setup or physics (the container test, a deeper and a wider bed, is not run "
-                "yet)")
+                all(abs(e["x"] - 2 / 3) <= 0.1 for e in size), "every x within 0.1 of 2/3", kind)
     lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
                  "for the smaller projectile.\n")
+
+
+def size_exponents_between(d10, d5, holdout_dir):
+    """x of d / H^(1/3) ∝ D^x from the D5 ball to a hold-out ball of the same density between the
+    two sizes (HOLDOUT_DIR/*.json) and from it to the D10 ball, at each speed all three have
+    clear of the floor: does the exponent change with the ball's size?"""
+    big = {round(i["v0"], 6): i for i in d10 if not i["at_floor"]}
+    small = {round(i["v0"], 6): i for i in d5 if not i["at_floor"]}
+    out = []
+    for path in sorted(glob.glob(os.path.join(holdout_dir, "*.json"))):
+        with open(path) as fh:
+            h = json.load(fh)
+        v = round(h.get("v0", -1.0), 6)
+        if "depth" not in h or v not in big or v not in small:
+            continue
+        b, s = big[v], small[v]
+        rho = [i["mass"] / i["diameter"] ** 3 for i in (s, h, b)]
+        if max(rho) / min(rho) - 1 > 1e-6 or not s["diameter"] < h["diameter"] < b["diameter"]:
+            continue
+        g = b["g"]
+        scaled = [i["depth"] / (i["v0"] ** 2 / (2 * g) + i["depth"]) ** (1 / 3) for i in (s, h, b)]
+        out.append({"v0": h["v0"], "diameter": h["diameter"],
+                    "x_small": math.log(scaled[1] / scaled[0]) / math.log(h["diameter"] / s["diameter"]),
+                    "x_large": math.log(scaled[2] / scaled[1]) / math.log(b["diameter"] / h["diameter"])})
+    return out
+
+
+CONTAINER_EFFECT = 0.05  # a change of the container that moves a depth by more matters
+
+
+def container_table(data_dir, rho_g, mu, summary, lines):
+    """The container test (scripts/container_experiment.py; DATA_DIR/BED-vV.json, BED-bed.json):
+    the same D10 impacts on the paper's bed and on beds that differ in the container only.
+    Returns the largest |Δ depth| against the paper's bed, or None without its impacts."""
+    beds, runs = {}, {}
+    for path in sorted(glob.glob(os.path.join(data_dir, "*.json"))):
+        with open(path) as fh:
+            j = json.load(fh)
+        if path.endswith("-bed.json"):
+            beds[j["bed"]] = j
+        else:
+            runs[(j["bed"], float(j["v0"]))] = j
+    paper = {v: r for (b, v), r in runs.items() if b == "paper" and "depth" in r}
+    if not paper:
+        return None
+    order = ["paper"] + sorted({b for b, _ in runs} - {"paper"})
+    rows, change, failed = [], {}, []
+    for v0 in sorted(paper):
+        ref = paper[v0]
+        for bed in order:
+            r = runs.get((bed, v0))
+            if r is None:
+                continue
+            if "depth" not in r:
+                failed.append(f"{bed} bed at {v0:g} m/s ({'; '.join(r.get('failed', []))})")
+                continue
+            info = beds.get(bed, {})
+            D, m = r["diameter"], r["mass"]
+            ue = uehara_depth(mu, m / (math.pi / 6 * D ** 3), rho_g, D, v0, r["g"])
+            dd = r["depth"] / ref["depth"] - 1
+            dt = r["t_stop"] / ref["t_stop"] - 1
+            if bed != "paper":
+                change.setdefault(bed, []).append(dd)
+            box = f"{100 * info['box_x']:g}" if info.get("box_x") else "–"
+            grains = f"{info['grains']:,.0f}".replace(",", " ") if info.get("grains") else "–"
+            rows.append(f"| {v0:g} | {bed} | {grains} | {box} | {1e3 * r['bed_height']:.1f} | "
+                        f"{1e3 * r['depth']:.2f} | {'' if bed == 'paper' else f'{dd:+.1%}'} | "
+                        f"{r['depth'] / ue:.2f} | {1e3 * r['clearance']:.1f} | "
+                        f"{1e3 * r['t_stop']:.1f} | {'' if bed == 'paper' else f'{dt:+.1%}'} |")
+    largest = max((abs(x) for c in change.values() for x in c), default=0.0)
+    summary["container"] = {bed: {"depth_change": c, "largest": max(abs(x) for x in c)}
+                            for bed, c in change.items()}
+    lines += ["The container test (`scripts/container_experiment.py`, "
+              f"{os.path.relpath(data_dir, ROOT)}): the D10 ball at the same speeds on the "
+              "paper's bed and on beds that differ from it in the container alone, each "
+              "prepared as the paper's is, every impact with `dem_run --profile fast` (one draw "
+              "each; one impact's chaotic spread in depth is ~0.4 %, docs/benchmarks.md). "
+              "Δ: against the paper's bed at the same speed.\n",
+              "| v0 (m/s) | bed | grains | box (cm) | bed height (mm) | depth (mm) | Δ depth "
+              "| d / Uehara | above the floor (mm) | t_stop (ms) | Δ t_stop |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
+    text = []
+    for bed, c in change.items():
+        what = beds.get(bed, {}).get("what", bed)
+        text.append(f"{bed} ({what}): Δ depth {', '.join(f'{x:+.1%}' for x in c)}")
+    lines += ["", "; ".join(text) + ". A change δ of D10's depths moves x by ln(1 + δ) / ln 2 "
+              f"(x = 2/3 from 1.1 would take D10's depths {1 - 2 ** (2 / 3 - 1.1):.0%} shallower); "
+              f"a container effect counts here beyond {CONTAINER_EFFECT:.0%}."]
+    if failed:
+        lines.append("Not compared (the run did not finish): " + "; ".join(failed) + ".")
+    lines.append("")
+    return {"largest": largest, "text": "; ".join(
+        f"the {bed} bed moves D10's depths by at most {max(abs(x) for x in c):.1%}"
+        for bed, c in change.items())}
 
 
 def log_slope(H, d):
@@ -1230,6 +1341,9 @@ def main():
     ap.add_argument("--compare", metavar="DIR",
                     help="compare every impact's depth and t_stop with the committed study in DIR "
                          "(its traces' headers), e.g. a --fast run against data/reference/paper")
+    ap.add_argument("--container", metavar="DIR",
+                    help="the container test's summaries (scripts/container_experiment.py), e.g. "
+                         "data/reference/container")
     ap.add_argument("--holdouts", metavar="DIR",
                     help="hold-out impacts of the scaling laws (NAME.json; reproduce-paper's "
                          "fit/holdout-NAME-*.csv predict them), e.g. "
@@ -1268,7 +1382,7 @@ def main():
     d_g = grain_diameter(scene_text)
     mark_floor(d10 + d5, summary.get("bed", {}).get("height"), d_g)
     fig2_dynamics(d10, d5, out, summary, lines)
-    fig3_scaling(d10, d5, rho_g, mu, out, summary, lines)
+    fig3_scaling(d10, d5, rho_g, mu, out, summary, lines, a.container, a.holdouts)
     fit10 = two_regime_linear(os.path.join(out, "fit", "D10-model.json"))
     fig4_force(d10, fit10, out, summary, lines)
     fig5_regimes(d10, fit10, out, summary, lines)

@@ -97,9 +97,10 @@ set_tests_properties(ReproducePaperHoldoutKnownModel PROPERTIES LABELS tools TIM
 add_test(NAME FloorClearance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/floor_clearance_test.py)
 set_tests_properties(FloorClearance PROPERTIES LABELS tools TIMEOUT 60)
 
-# The report's large-H verdict (Fig. 3) on synthetic depths of known slope (under a second).
-add_test(NAME PaperReportLargeH COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_report_test.py)
-set_tests_properties(PaperReportLargeH PROPERTIES LABELS tools TIMEOUT 60)
+# The report's large-H verdict (Fig. 3) on synthetic depths of known slope, its hold-out and
+# container tables on synthetic summaries of known ratios (under a second).
+add_test(NAME PaperReport COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_report_test.py)
+set_tests_properties(PaperReport PROPERTIES LABELS tools TIMEOUT 60)
 
 add_executable(reference_data_test tools/reference_data_test.cpp)
 target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)

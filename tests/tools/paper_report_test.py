@@ -2,7 +2,8 @@
 """scripts/paper_report.py's Fig. 3 verdict on the paper's "the 1/3 law departs at larger H, more
 so for the smaller projectile", on synthetic depths whose slopes are known: log_slope recovers a
 power law's exponent, and large_h_departure agrees only when the smaller ball's upper-half slope
-falls clearly below 1/3 and below the larger ball's. Exits non-zero on a failure."""
+falls clearly below 1/3 and below the larger ball's; the hold-out and container tables compute
+their ratios from the summaries they read. Exits non-zero on a failure."""
 
 import json
 import math
@@ -103,5 +104,30 @@ with tempfile.TemporaryDirectory() as tmp:
     check(len(row) == 1 and "| 3040 |" in row[0] and "+10.0% (σ 2.0%, 4.0%)" in row[0]
           and "-25.0%" in row[0], f"hold-out row {row}")
     check(any("broken (a ball at the floor: overlap guard)" in r for r in lines), f"failed: {lines}")
+
+# container_table: the same speed on the paper's bed and on another, Δ depth against the paper's
+# bed, d / Uehara with the ball's own density, and the largest change returned.
+with tempfile.TemporaryDirectory() as tmp:
+    D, rho = 0.04, 1520.0
+    m = rho * math.pi / 6 * D ** 3
+
+    def impact(bed, v0, depth, height):
+        with open(os.path.join(tmp, f"{bed}-v{v0:g}.json"), "w") as fh:
+            json.dump({"bed": bed, "v0": v0, "depth": depth, "t_stop": 0.05, "diameter": D,
+                       "mass": m, "g": 9.81, "bed_height": height, "clearance": height - depth}, fh)
+
+    impact("paper", 2.0, 0.034, 0.084)
+    impact("deep", 2.0, 0.0357, 0.168)
+    with open(os.path.join(tmp, "deep-bed.json"), "w") as fh:
+        json.dump({"bed": "deep", "grains": 248000, "box_x": 0.3, "what": "twice as deep"}, fh)
+    summary, lines = {}, []
+    c = pr.container_table(tmp, rho, 0.45, summary, lines)
+    check(abs(c["largest"] - 0.05) < 1e-12, f"container: largest change {c}")
+    ue = pr.uehara_depth(0.45, rho, rho, D, 2.0, 9.81)
+    row = [r for r in lines if r.startswith("| 2 | deep |")]
+    check(len(row) == 1 and "| 248 000 | 30 |" in row[0] and "+5.0%" in row[0]
+          and f"| {0.0357 / ue:.2f} |" in row[0], f"container row {row}")
+    check(pr.container_table(os.path.join(tmp, "none"), rho, 0.45, {}, []) is None,
+          "container: no runs")
 
 finish("paper_report_test")
