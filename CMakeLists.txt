@@ -46,8 +46,17 @@ if(GI_BUILD_PYTHON)
   find_package(pybind11 2.10 REQUIRED CONFIG)
 endif()
 
-include_directories(${PROJECT_SOURCE_DIR})
-configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
+# Each library exposes its own headers only: its folder is linked into build/include/TARGET/
+# under its path, and that is the include root the library's users get, so that an include
+# across an edge the layering forbids (docs/architecture.md) fails to compile.
+function(gi_expose_headers target folder)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/include/version/generated/version.hpp @ONLY)
 
 add_subdirectory(models)
 add_subdirectory(fitting)

@@ -4,7 +4,7 @@ target_link_libraries(models_bench PRIVATE gi::models CLI11::CLI11 fmt::fmt gi_w
 set_target_properties(models_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(fitting_bench fitting_bench.cpp)
-target_link_libraries(fitting_bench PRIVATE gi::fitting gi::io CLI11::CLI11 fmt::fmt gi_warnings)
+target_link_libraries(fitting_bench PRIVATE gi::fitting gi::model_io CLI11::CLI11 fmt::fmt gi_warnings)
 set_target_properties(fitting_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(dem_bench dem_bench.cpp)

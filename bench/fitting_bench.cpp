@@ -16,7 +16,7 @@
 
 #include "fitting/calibration.hpp"
 #include "fitting/synthetic_trace.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 
 using namespace gi;
 

@@ -9,7 +9,7 @@ add_library(gi_dem
   impact_setup.cpp
 )
 add_library(gi::dem ALIAS gi_dem)
-target_include_directories(gi_dem PUBLIC ${PROJECT_SOURCE_DIR})
+gi_expose_headers(gi_dem dem)
 target_link_libraries(gi_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE gi_warnings)
 # The batched contact law: no fused multiply-add (each vector lane rounds as the scalar law) and
 # no errno from sqrt (so that it vectorizes); see contact_batch.hpp.

@@ -11,5 +11,5 @@ add_library(gi_fitting
   synthetic_trace.cpp
 )
 add_library(gi::fitting ALIAS gi_fitting)
-target_include_directories(gi_fitting PUBLIC ${PROJECT_SOURCE_DIR})
+gi_expose_headers(gi_fitting fitting)
 target_link_libraries(gi_fitting PUBLIC gi::models PRIVATE gi_warnings NLopt::nlopt Eigen3::Eigen)

@@ -19,7 +19,7 @@ add_library(gi_models
   scaling_law.cpp
 )
 add_library(gi::models ALIAS gi_models)
-target_include_directories(gi_models PUBLIC ${PROJECT_SOURCE_DIR})
+gi_expose_headers(gi_models models)
 target_link_libraries(gi_models
   PRIVATE gi_warnings
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared

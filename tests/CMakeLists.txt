@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# The tests' own helpers (tests/...) under a root of their own, as each library's headers are.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/tests)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tests ${PROJECT_BINARY_DIR}/include/tests/tests SYMBOLIC)
+include_directories(${PROJECT_BINARY_DIR}/include/tests)
+
 # Labels: unit (fast, pure cores), tools (end-to-end runs of the command-line tools),
 # slow (run apart: ctest -L slow).
 
@@ -26,7 +31,7 @@ target_link_libraries(models_test PRIVATE gi::models gi_warnings GTest::gtest_ma
 gtest_discover_tests(models_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 add_executable(io_test io/model_file_test.cpp io/file_integrity_test.cpp)
-target_link_libraries(io_test PRIVATE gi::io gi_tool_main gi_warnings GTest::gtest_main)
+target_link_libraries(io_test PRIVATE gi::model_io gi_tool_main gi_warnings GTest::gtest_main)
 gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 add_executable(tools_test tools/predict_depth_test.cpp)
@@ -48,7 +53,7 @@ target_link_libraries(fitting_test PRIVATE gi::fitting gi_warnings GTest::gtest_
 gtest_discover_tests(fitting_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 
 add_executable(poncelet_fit_test tools/poncelet_fit_test.cpp)
-target_link_libraries(poncelet_fit_test PRIVATE gi::io gi::fitting gi_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(poncelet_fit_test PRIVATE gi::model_io gi::fitting gi_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(poncelet_fit_test PRIVATE
   GI_PONCELET_FIT="$<TARGET_FILE:poncelet_fit>"
   GI_PREDICT_DEPTH="$<TARGET_FILE:predict_depth>"
@@ -68,13 +73,13 @@ target_link_libraries(dem_run_test PRIVATE gi_dem_run gi_warnings GTest::gtest_m
 gtest_discover_tests(dem_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 add_executable(dem_run_tool_test tools/dem_run_test.cpp)
-target_link_libraries(dem_run_tool_test PRIVATE gi_dem_run gi::io gi_warnings GTest::gtest_main)
+target_link_libraries(dem_run_tool_test PRIVATE gi_dem_run gi::model_io gi_warnings GTest::gtest_main)
 target_compile_definitions(dem_run_tool_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:dem_run>")
 add_dependencies(dem_run_tool_test dem_run)
 gi_discover_thread_split(dem_run_tool_test tools 600)
 
 add_executable(dem_stress_test tools/dem_stress_test.cpp)
-target_link_libraries(dem_stress_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+target_link_libraries(dem_stress_test PRIVATE gi::model_io gi_warnings GTest::gtest_main)
 target_compile_definitions(dem_stress_test PRIVATE GI_DEM_RUN="$<TARGET_FILE:dem_run>")
 add_dependencies(dem_stress_test dem_run)
 gtest_discover_tests(dem_stress_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS tools TIMEOUT 600)
@@ -103,7 +108,7 @@ add_test(NAME PaperReport COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/t
 set_tests_properties(PaperReport PROPERTIES LABELS tools TIMEOUT 60)
 
 add_executable(reference_data_test tools/reference_data_test.cpp)
-target_link_libraries(reference_data_test PRIVATE gi::io gi_warnings GTest::gtest_main)
+target_link_libraries(reference_data_test PRIVATE gi::model_io gi_warnings GTest::gtest_main)
 target_compile_definitions(reference_data_test PRIVATE GI_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(reference_data_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
 

@@ -9,7 +9,6 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "models/form_registry.hpp"
 #include "src/io/input_error.hpp"
 #include "src/io/parse_number.hpp"
 
@@ -75,7 +74,7 @@ void check_names(std::span<const std::string> given, std::span<const std::string
     if (std::find(known.begin(), known.end(), g) == known.end())
       throw InputError(
           option, "", g,
-          "unknown " + std::string(what) + "; expected one of: " + models::join_names(known));
+          "unknown " + std::string(what) + "; expected one of: " + fmt::format("{}", fmt::join(known, ", ")));
 }
 
 double parse_option_number(std::string_view option, std::string_view text) {

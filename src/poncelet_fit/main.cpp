@@ -19,7 +19,7 @@
 #include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
 #include "src/io/tool_main.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 #include "src/poncelet_fit/report.hpp"
 
 namespace {

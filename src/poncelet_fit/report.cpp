@@ -9,7 +9,7 @@
 #include "generated/version.hpp"
 #include "models/cvode_integrator.hpp"
 #include "src/io/atomic_file.hpp"
-#include "src/io/model_file.hpp"
+#include "src/model_io/model_file.hpp"
 #include "src/io/svg_plot.hpp"
 
 namespace gi::fit_tool {

@@ -15,7 +15,7 @@
 #include "models/depth_space_solver.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
-#include "src/io/model_file.hpp"
+#include "src/model_io/model_file.hpp"
 #include "src/io/tool_main.hpp"
 #include "src/predict_depth/prediction.hpp"
 

@@ -33,9 +33,9 @@
 #include "src/dem_run/scene.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/input_error.hpp"
-#include "src/io/model_file.hpp"
+#include "src/model_io/model_file.hpp"
 #include "src/io/tool_main.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 #include "src/poncelet_fit/report.hpp"
 #include "src/predict_depth/prediction.hpp"
 

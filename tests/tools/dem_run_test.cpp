@@ -16,7 +16,7 @@
 #include "src/dem_run/impact.hpp"
 #include "src/dem_run/scene.hpp"
 #include "src/io/hdf5_handle.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
 #include "tests/tools/temp_dir_test.hpp"
 #include "tests/tools/test_scenes.hpp"

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "src/io/hdf5_handle.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
 #include "tests/tools/temp_dir_test.hpp"
 

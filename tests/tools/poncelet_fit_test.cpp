@@ -13,7 +13,7 @@
 #include "fitting/synthetic_trace.hpp"
 #include "models/depth_space_solver.hpp"
 #include "models/form_registry.hpp"
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 #include "tests/tools/run_tool.hpp"
 #include "tests/tools/temp_dir_test.hpp"
 

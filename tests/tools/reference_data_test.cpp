@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "src/io/model_file.hpp"
+#include "src/model_io/model_file.hpp"
 
 #include <algorithm>
 #include <cmath>

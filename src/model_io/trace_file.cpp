@@ -1,4 +1,4 @@
-#include "src/io/trace_file.hpp"
+#include "src/model_io/trace_file.hpp"
 
 #include <algorithm>
 #include <cmath>
