@@ -102,6 +102,12 @@ set_tests_properties(ReproducePaperHoldoutKnownModel PROPERTIES LABELS tools TIM
 add_test(NAME FloorClearance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/floor_clearance_test.py)
 set_tests_properties(FloorClearance PROPERTIES LABELS tools TIMEOUT 60)
 
+# The layering (docs/architecture.md): each library's sources see the headers of the libraries
+# it depends on and fail to compile an include of any other (a few seconds).
+add_test(NAME Layering COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/layering_test.py
+                               ${PROJECT_BINARY_DIR})
+set_tests_properties(Layering PROPERTIES LABELS unit TIMEOUT 120)
+
 # The report's large-H verdict (Fig. 3) on synthetic depths of known slope, its hold-out and
 # container tables on synthetic summaries of known ratios (under a second).
 add_test(NAME PaperReport COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/paper_report_test.py)
