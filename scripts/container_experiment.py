@@ -22,7 +22,7 @@ import sys
 
 import h5py
 
-from dem_work_precision import run_queue, run_timed
+from dem_work_precision import fail, run_queue, run_timed
 from paper_report import ROOT, attr, container_table, grain_material
 
 DATA = os.path.join(ROOT, "data", "reference", "container")
@@ -106,12 +106,6 @@ def run_one(args, bed, v0, log):
     write_json(summary_path(bed, v0), s)
     log(f"{bed} bed, {v0:g} m/s: depth {1e3 * s['depth']:.2f} mm, clearance "
         f"{1e3 * s['clearance']:.1f} mm, {cpu / 60:.1f} CPU min")
-
-
-def fail(message):
-    """Bad input: one line on stderr, exit status 2."""
-    print(message, file=sys.stderr)
-    sys.exit(2)
 
 
 def main():

@@ -37,7 +37,8 @@ DATA = os.path.join(ROOT, "data", "reference", "work-precision")
 GRID = 1e-4  # s: z(t) kept every 0.1 ms
 
 # The impacts of the diagram: (scene, v0).
-IMPACTS = {"D10-v5": ("paper-D10", 5.0), "D10-v1": ("paper-D10", 1.0), "D5-v10": ("paper-D5", 10.0)}
+IMPACTS = {"D10-v5": ("paper-D10", 5.0), "D10-v1": ("paper-D10", 1.0), "D5-v10": ("paper-D5", 10.0),
+           "D10-v10": ("paper-D10", 10.0)}
 
 
 def setting(softening=1.0, steps_per_contact=None, adaptive=False, after_halt=None):
