@@ -600,20 +600,45 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines, container_dir=None, ho
         lines.append("")
         container = container_table(container_dir, rho_g, mu, summary, lines) if container_dir \
             else None
-        if container is None:
-            kind = ("open: setup or physics (the container test, a deeper and a narrower bed, is "
-                    "not run yet: scripts/container_experiment.py)")
-        elif container["largest"] < CONTAINER_EFFECT:
-            kind = (f"physics: not the container ({container['text']})"
-                    + ("; x falls with the ball's size" if between and all(
-                        e["x_large"] < e["x_small"] for e in between) else ""))
-        else:
-            kind = f"setup: the container ({container['text']})"
+        kind = container_verdict(container, size, between, summary, lines)
         verdict("Uehara's D^(2/3) between the two projectile sizes",
                 "x = " + ", ".join(f"{e['x']:.2f}" for e in size) + " (d / H^(1/3) ∝ D^x)",
                 all(abs(e["x"] - 2 / 3) <= 0.1 for e in size), "every x within 0.1 of 2/3", kind)
     lines.append("\nPaper: the 1/3 law holds at small H and departs from it at larger H, more so "
                  "for the smaller projectile.\n")
+
+
+def container_verdict(container, size, between, summary, lines):
+    """What the container test says of x: the exponent with D10's depths as they are on each
+    other bed (x + ln(1 + δ) / ln 2 at each speed the test ran; the D5 depths as they are, that
+    ball ending 3 or more of its diameters above the floor), and whether the difference from
+    Uehara's 2/3 is then the container's (setup) or not (physics)."""
+    if container is None:
+        return ("open: setup or physics (the container test, a deeper and a narrower bed, is not "
+                "run yet: scripts/container_experiment.py)")
+    x = {e["v0"]: e["x"] for e in size}
+    moved = {bed: {v: x[v] + math.log(1 + d) / math.log(2) for v, d in c.items() if v in x}
+             for bed, c in container["change"].items()}
+    moved = {bed: m for bed, m in moved.items() if m}
+    if moved:
+        summary["size_exponent_container"] = {bed: {f"{v:g}": xv for v, xv in m.items()}
+                                              for bed, m in moved.items()}
+        lines += ["With D10's depths as on each other bed (the D5 depths as they are): x = "
+                  + "; ".join(f"{bed} bed " + ", ".join(f"{xv:.2f} at {v:g} m/s"
+                                                          for v, xv in sorted(m.items()))
+                              for bed, m in moved.items())
+                  + " (on the paper's bed: " + ", ".join(
+                      f"{x[v]:.2f}" for v in sorted({v for m in moved.values() for v in m}))
+                  + ").", ""]
+    shrinks = "; x falls with the ball's size" if between and all(
+        e["x_large"] < e["x_small"] for e in between) else ""
+    if container["largest"] < CONTAINER_EFFECT:
+        return f"physics: not the container ({container['text']}){shrinks}"
+    explained = [bed for bed, m in moved.items() if all(abs(xv - 2 / 3) <= 0.1 for xv in m.values())]
+    if explained:
+        return f"setup: the container ({container['text']}; on the {explained[0]} bed x is within 0.1 of 2/3)"
+    return (f"physics: not the container, which moves D10's depths ({container['text']}) but "
+            f"leaves x as far from 2/3 or farther{shrinks}")
 
 
 def size_exponents_between(d10, d5, holdout_dir):
@@ -660,7 +685,7 @@ def container_table(data_dir, rho_g, mu, summary, lines):
     if not paper:
         return None
     order = ["paper"] + sorted({b for b, _ in runs} - {"paper"})
-    rows, change, failed = [], {}, []
+    rows, change, speeds, failed = [], {}, {}, []
     for v0 in sorted(paper):
         ref = paper[v0]
         for bed in order:
@@ -677,6 +702,7 @@ def container_table(data_dir, rho_g, mu, summary, lines):
             dt = r["t_stop"] / ref["t_stop"] - 1
             if bed != "paper":
                 change.setdefault(bed, []).append(dd)
+                speeds.setdefault(bed, []).append(v0)
             box = f"{100 * info['box_x']:g}" if info.get("box_x") else "–"
             grains = f"{info['grains']:,.0f}".replace(",", " ") if info.get("grains") else "–"
             rows.append(f"| {v0:g} | {bed} | {grains} | {box} | {1e3 * r['bed_height']:.1f} | "
@@ -705,7 +731,8 @@ def container_table(data_dir, rho_g, mu, summary, lines):
     if failed:
         lines.append("Not compared (the run did not finish): " + "; ".join(failed) + ".")
     lines.append("")
-    return {"largest": largest, "text": "; ".join(
+    return {"largest": largest, "change": {bed: dict(zip(speeds[bed], c)) for bed, c in change.items()},
+            "text": "; ".join(
         f"the {bed} bed moves D10's depths by at most {max(abs(x) for x in c):.1%}"
         for bed, c in change.items())}
 

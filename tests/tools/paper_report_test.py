@@ -130,4 +130,17 @@ with tempfile.TemporaryDirectory() as tmp:
     check(pr.container_table(os.path.join(tmp, "none"), rho, 0.45, {}, []) is None,
           "container: no runs")
 
+# container_verdict: a container counts as the explanation only when D10's depths as on its bed
+# bring x within 0.1 of 2/3; a deeper bed that makes D10 deeper moves x away from it.
+size2 = [{"v0": 2.0, "x": 1.1}]
+for delta, expect in ((0.05, "physics: not the container, which"), (-0.26, "setup: the container"),
+                      (0.01, "physics: not the container (")):
+    summary, lines = {}, []
+    kind = pr.container_verdict({"largest": abs(delta), "change": {"deep": {2.0: delta}},
+                                 "text": "t"}, size2, [], summary, lines)
+    moved = summary["size_exponent_container"]["deep"]["2"]
+    check(kind.startswith(expect) and abs(moved - (1.1 + math.log(1 + delta) / math.log(2))) < 1e-12,
+          f"container verdict for {delta:+}: {kind}, x = {moved}")
+check(pr.container_verdict(None, size2, [], {}, []).startswith("open"), "no container test: open")
+
 finish("paper_report_test")
