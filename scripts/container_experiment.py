@@ -1,19 +1,21 @@
 #!/usr/bin/python3
-"""Does the container set the D10 ball's depth? The same paper-D10 impacts on beds that differ
-only in the container: the paper's bed (84 mm deep in a 30 cm box, 7.5 ball diameters), one
-prepared the same way with twice the grains (twice as deep: the floor twice as far below the
-ball), and one in a 20 cm box (5 ball diameters) with the grains that keep the paper's depth
-(the walls nearer: if they matter, they matter more there).
+"""Does the container set the D10 ball's depth? The same impacts (dem_run --profile fast) on beds
+that differ only in the container: the paper's bed (84 mm deep in a 30 cm box, 7.5 D10 ball
+diameters), one prepared the same way with twice the grains (twice as deep: the floor twice as
+far below the ball), and one in a 20 cm box (5 ball diameters) with the grains that keep the
+paper's depth (the walls nearer: if they matter, they matter more there). The D5 ball on the
+same beds gives the size exponent like for like.
 
-    container_experiment.py run --bed results/paper/bed/bed.h5 [--beds deep,narrow] [--speeds 1,2,3]
+    container_experiment.py run --bed results/paper/bed/bed.h5 [--balls D10,D5] [--beds deep,narrow]
+                                [--speeds 1,2,3]
     container_experiment.py report [--table FILE]
 
 `run` prepares each bed it needs (dem_run --prepare-only, all cores, in WORK/BED-bed/) unless
-present, then runs every impact (`dem_run --profile fast`, one thread each, one per core,
-resumable from checkpoints) and keeps one JSON summary per bed and speed in
-data/reference/container/ (depth, t_stop, the bed's height, the ball's clearance above the floor,
-CPU seconds), beside one per bed (grains, height, packing fraction). `report` writes the table the
-paper report carries (paper_report.container_table). Uses Debian's python3-h5py.
+present, then runs every impact (one thread each, one per core, resumable from checkpoints, in
+WORK/BALL/BED/) and keeps one JSON summary per ball, bed and speed in data/reference/container/
+(depth, t_stop, the bed's height, the ball's clearance above the floor, CPU seconds), beside one
+per bed (grains, height, packing fraction). `report` writes the table the paper report carries
+(paper_report.container_table). Uses Debian's python3-h5py.
 """
 import argparse
 import json
@@ -26,7 +28,7 @@ from dem_work_precision import fail, run_queue, run_timed
 from paper_report import ROOT, attr, container_table, grain_material
 
 DATA = os.path.join(ROOT, "data", "reference", "container")
-SCENE = "paper-D10"
+BALLS = {"D10": "paper-D10", "D5": "paper-D5"}  # ball: its scene (the same bed, another ball)
 # name: (the scene overrides that make its bed, what it is). "paper" is the bed given with --bed.
 BEDS = {
     "paper": ([], "the paper's bed: 124 000 grains, 30 cm box"),
@@ -64,7 +66,7 @@ def prepare(args, bed):
         print(f"container_experiment.py: preparing the {bed} bed ({BEDS[bed][1]}) in "
               f"{os.path.dirname(path)}", flush=True)
         os.makedirs(os.path.dirname(path), exist_ok=True)
-        status, cpu = run_timed([dem_run(), SCENE, *sets(bed), "--prepare-only", "-o",
+        status, cpu = run_timed([dem_run(), BALLS["D10"], *sets(bed), "--prepare-only", "-o",
                                  os.path.dirname(path)], os.path.dirname(path) + ".log")
         if status != 0:
             print(f"container_experiment.py: preparing the {bed} bed failed (exit {status}); "
@@ -78,33 +80,34 @@ def prepare(args, bed):
     write_json(os.path.join(DATA, f"{bed}-bed.json"), stats)
 
 
-def summary_path(bed, v0):
-    return os.path.join(DATA, f"{bed}-v{v0:g}.json")
+def summary_path(ball, bed, v0):
+    return os.path.join(DATA, f"{ball}-{bed}-v{v0:g}.json")
 
 
-def run_one(args, bed, v0, log):
-    out = os.path.join(args.work, bed)
+def run_one(args, ball, bed, v0, log):
+    out = os.path.join(args.work, ball, bed)
     os.makedirs(out, exist_ok=True)
-    cmd = [dem_run(), SCENE, *sets(bed), "--bed", bed_path(args, bed), "-o", out, "-j", "1",
+    cmd = [dem_run(), BALLS[ball], *sets(bed), "--bed", bed_path(args, bed), "-o", out, "-j", "1",
            "--profile", "fast", "--speeds", f"{v0:g}", "--resume", "--checkpoint-every", "300",
            "--log-every", "120"]
     status, cpu = run_timed(cmd, os.path.join(out, f"dem_run-v{v0:g}.log"))
     if status != 0:
-        log(f"{bed} bed, {v0:g} m/s: dem_run exit {status} (see {out}/dem_run-v{v0:g}.log)")
+        log(f"{ball} on the {bed} bed, {v0:g} m/s: dem_run exit {status} (see {out}/dem_run-v{v0:g}.log)")
         if status == 3:  # a numerical failure is a result too
             with open(os.path.join(out, f"dem_run-v{v0:g}.log")) as f:
                 failed = [line.strip() for line in f if "numerical failure" in line]
-            write_json(summary_path(bed, v0), {"bed": bed, "v0": v0, "failed": failed[-1:]})
+            write_json(summary_path(ball, bed, v0),
+                       {"ball": ball, "bed": bed, "v0": v0, "failed": failed[-1:]})
         return
     with h5py.File(os.path.join(out, f"impact-v{v0:g}.h5"), "r") as f:
         s = {k: attr(f, k) for k in ("v0", "depth", "t_stop", "t_halt", "ended", "diameter",
                                      "mass", "g", "bed_height", "packing_fraction", "steps", "profile",
                                      "softening", "code_version")}
-    s.update(bed=bed, clearance=s["bed_height"] - s["depth"], cpu_seconds=cpu,
+    s.update(ball=ball, bed=bed, clearance=s["bed_height"] - s["depth"], cpu_seconds=cpu,
              command=" ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c
                               for c in cmd[:-6]))
-    write_json(summary_path(bed, v0), s)
-    log(f"{bed} bed, {v0:g} m/s: depth {1e3 * s['depth']:.2f} mm, clearance "
+    write_json(summary_path(ball, bed, v0), s)
+    log(f"{ball} on the {bed} bed, {v0:g} m/s: depth {1e3 * s['depth']:.2f} mm, clearance "
         f"{1e3 * s['clearance']:.1f} mm, {cpu / 60:.1f} CPU min")
 
 
@@ -116,6 +119,8 @@ def main():
     r.add_argument("--bed", required=True, help="the paper bed (results/paper/bed/bed.h5)")
     r.add_argument("--beds", type=lambda s: s.split(","), default=list(BEDS),
                    help=f"comma-separated, of {','.join(BEDS)} (default all)")
+    r.add_argument("--balls", type=lambda s: s.split(","), default=list(BALLS),
+                   help=f"comma-separated, of {','.join(BALLS)} (default all)")
     r.add_argument("--speeds", type=lambda s: [float(x) for x in s.split(",")],
                    default=[1.0, 2.0, 3.0], help="m/s, comma-separated (default 1,2,3)")
     r.add_argument("--parallel", type=int, default=os.cpu_count(), help="impacts at once")
@@ -134,11 +139,15 @@ def main():
                      "reproduce-paper --parts bed prepares it)")
         for bed in args.beds:
             prepare(args, bed)
-        todo = [(bed, v0) for bed in args.beds for v0 in args.speeds
-                if not os.path.exists(summary_path(bed, v0))]
+        for ball in args.balls:
+            if ball not in BALLS:
+                fail(f"container_experiment.py: --balls: unknown ball {ball!r}; expected one of "
+                     f"{', '.join(BALLS)}")
+        todo = [(ball, bed, v0) for ball in args.balls for bed in args.beds for v0 in args.speeds
+                if not os.path.exists(summary_path(ball, bed, v0))]
         run_queue(todo, args.parallel, lambda job, log: run_one(args, *job, log))
     else:
-        with open(os.path.join(ROOT, "data", "scenes", f"{SCENE}.toml")) as f:
+        with open(os.path.join(ROOT, "data", "scenes", f"{BALLS['D10']}.toml")) as f:
             rho_g, mu = grain_material(f.read())
         summary, lines = {}, []
         if container_table(DATA, rho_g, mu, summary, lines) is None:

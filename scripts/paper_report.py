@@ -609,36 +609,37 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines, container_dir=None, ho
 
 
 def container_verdict(container, size, between, summary, lines):
-    """What the container test says of x: the exponent with D10's depths as they are on each
-    other bed (x + ln(1 + δ) / ln 2 at each speed the test ran; the D5 depths as they are, that
-    ball ending 3 or more of its diameters above the floor), and whether the difference from
-    Uehara's 2/3 is then the container's (setup) or not (physics)."""
+    """What the container test says of Uehara's D^(2/3): whether some container brings the size
+    exponent within 0.1 of 2/3 (setup: the container) or not (physics). Where both balls ran on a
+    bed, its x is measured like for like (container_table); where only D10 did, x is the paper
+    bed's with D10's depths as on that bed (x + ln(1 + δ) / ln 2, the D5 depths as they are)."""
     if container is None:
         return ("open: setup or physics (the container test, a deeper and a narrower bed, is not "
                 "run yet: scripts/container_experiment.py)")
     x = {e["v0"]: e["x"] for e in size}
-    moved = {bed: {v: x[v] + math.log(1 + d) / math.log(2) for v, d in c.items() if v in x}
-             for bed, c in container["change"].items()}
-    moved = {bed: m for bed, m in moved.items() if m}
-    if moved:
-        summary["size_exponent_container"] = {bed: {f"{v:g}": xv for v, xv in m.items()}
-                                              for bed, m in moved.items()}
-        lines += ["With D10's depths as on each other bed (the D5 depths as they are): x = "
-                  + "; ".join(f"{bed} bed " + ", ".join(f"{xv:.2f} at {v:g} m/s"
-                                                          for v, xv in sorted(m.items()))
-                              for bed, m in moved.items())
-                  + " (on the paper's bed: " + ", ".join(
-                      f"{x[v]:.2f}" for v in sorted({v for m in moved.values() for v in m}))
-                  + ").", ""]
+    moved = {bed: m for bed, m in container["x"].items() if bed != "paper"}
+    for bed, c in container["change"].get("D10", {}).items():
+        if bed not in moved:
+            shifted = {v: x[v] + math.log(1 + d) / math.log(2) for v, d in c.items() if v in x}
+            if shifted:
+                moved[bed] = shifted
+                summary.setdefault("size_exponent_container", {})[bed] = {
+                    f"{v:g}": xv for v, xv in shifted.items()}
+                lines += [f"With D10's depths as on the {bed} bed (the D5 depths as they are): "
+                          "x = " + ", ".join(f"{xv:.2f} at {v:g} m/s"
+                                             for v, xv in sorted(shifted.items())) + ".", ""]
     shrinks = "; x falls with the ball's size" if between and all(
         e["x_large"] < e["x_small"] for e in between) else ""
     if container["largest"] < CONTAINER_EFFECT:
         return f"physics: not the container ({container['text']}){shrinks}"
     explained = [bed for bed, m in moved.items() if all(abs(xv - 2 / 3) <= 0.1 for xv in m.values())]
     if explained:
-        return f"setup: the container ({container['text']}; on the {explained[0]} bed x is within 0.1 of 2/3)"
+        return (f"setup: the container ({container['text']}; on the {explained[0]} bed x is "
+                "within 0.1 of 2/3)")
     return (f"physics: not the container, which moves D10's depths ({container['text']}) but "
-            f"leaves x as far from 2/3 or farther{shrinks}")
+            f"leaves x as far from 2/3 or farther" + (" (" + "; ".join(
+                f"{bed} bed x = " + ", ".join(f"{xv:.2f}" for _, xv in sorted(m.items()))
+                for bed, m in moved.items()) + ")" if moved else "") + shrinks)
 
 
 def size_exponents_between(d10, d5, holdout_dir):
@@ -658,8 +659,7 @@ def size_exponents_between(d10, d5, holdout_dir):
         rho = [i["mass"] / i["diameter"] ** 3 for i in (s, h, b)]
         if max(rho) / min(rho) - 1 > 1e-6 or not s["diameter"] < h["diameter"] < b["diameter"]:
             continue
-        g = b["g"]
-        scaled = [i["depth"] / (i["v0"] ** 2 / (2 * g) + i["depth"]) ** (1 / 3) for i in (s, h, b)]
+        scaled = [scaled_depth(i) for i in (s, dict(h, g=b["g"]), b)]
         out.append({"v0": h["v0"], "diameter": h["diameter"],
                     "x_small": math.log(scaled[1] / scaled[0]) / math.log(h["diameter"] / s["diameter"]),
                     "x_large": math.log(scaled[2] / scaled[1]) / math.log(b["diameter"] / h["diameter"])})
@@ -669,10 +669,18 @@ def size_exponents_between(d10, d5, holdout_dir):
 CONTAINER_EFFECT = 0.05  # a change of the container that moves a depth by more matters
 
 
+def scaled_depth(i):
+    """d / H^(1/3): the depth with the 1/3 law's dependence on the drop height taken out."""
+    return i["depth"] / drop_height(i) ** (1 / 3)
+
+
 def container_table(data_dir, rho_g, mu, summary, lines):
-    """The container test (scripts/container_experiment.py; DATA_DIR/BED-vV.json, BED-bed.json):
-    the same D10 impacts on the paper's bed and on beds that differ in the container only.
-    Returns the largest |Δ depth| against the paper's bed, or None without its impacts."""
+    """The container test (scripts/container_experiment.py; DATA_DIR/BALL-BED-vV.json and
+    BED-bed.json): the same impacts on the paper's bed and on beds that differ in the container
+    alone. Returns, for each ball and other bed, each speed's depth change against the paper's bed
+    (`change`, the largest |Δ| of the D10 ball as `largest`, a sentence as `text`) and the size
+    exponent x of d / H^(1/3) ∝ D^x on each bed where both balls ran (`x`), or None without the
+    D10 ball's impacts on the paper's bed."""
     beds, runs = {}, {}
     for path in sorted(glob.glob(os.path.join(data_dir, "*.json"))):
         with open(path) as fh:
@@ -680,61 +688,75 @@ def container_table(data_dir, rho_g, mu, summary, lines):
         if path.endswith("-bed.json"):
             beds[j["bed"]] = j
         else:
-            runs[(j["bed"], float(j["v0"]))] = j
-    paper = {v: r for (b, v), r in runs.items() if b == "paper" and "depth" in r}
-    if not paper:
+            runs[(j.get("ball", "D10"), j["bed"], float(j["v0"]))] = j
+    done = {k: r for k, r in runs.items() if "depth" in r}
+    if not any(ball == "D10" and bed == "paper" for ball, bed, _ in done):
         return None
-    order = ["paper"] + sorted({b for b, _ in runs} - {"paper"})
-    rows, change, speeds, failed = [], {}, {}, []
-    for v0 in sorted(paper):
-        ref = paper[v0]
-        for bed in order:
-            r = runs.get((bed, v0))
-            if r is None:
-                continue
-            if "depth" not in r:
-                failed.append(f"{bed} bed at {v0:g} m/s ({'; '.join(r.get('failed', []))})")
-                continue
-            info = beds.get(bed, {})
-            D, m = r["diameter"], r["mass"]
-            ue = uehara_depth(mu, m / (math.pi / 6 * D ** 3), rho_g, D, v0, r["g"])
-            dd = r["depth"] / ref["depth"] - 1
-            dt = r["t_stop"] / ref["t_stop"] - 1
-            if bed != "paper":
-                change.setdefault(bed, []).append(dd)
-                speeds.setdefault(bed, []).append(v0)
-            box = f"{100 * info['box_x']:g}" if info.get("box_x") else "–"
-            grains = f"{info['grains']:,.0f}".replace(",", " ") if info.get("grains") else "–"
-            rows.append(f"| {v0:g} | {bed} | {grains} | {box} | {1e3 * r['bed_height']:.1f} | "
-                        f"{1e3 * r['depth']:.2f} | {'' if bed == 'paper' else f'{dd:+.1%}'} | "
-                        f"{r['depth'] / ue:.2f} | {1e3 * r['clearance']:.1f} | "
-                        f"{1e3 * r['t_stop']:.1f} | {'' if bed == 'paper' else f'{dt:+.1%}'} |")
-    largest = max((abs(x) for c in change.values() for x in c), default=0.0)
-    summary["container"] = {bed: {"depth_change": c, "largest": max(abs(x) for x in c)}
-                            for bed, c in change.items()}
+    balls = [b for b in ("D10", "D5") if any(k[0] == b for k in runs)]
+    order = ["paper"] + sorted({bed for _, bed, _ in runs} - {"paper"})
+    rows, change, failed = [], {}, []
+    for ball in balls:
+        for v0 in sorted({v for b, bed, v in done if b == ball and bed == "paper"}):
+            ref = done[(ball, "paper", v0)]
+            for bed in order:
+                r = runs.get((ball, bed, v0))
+                if r is None:
+                    continue
+                if "depth" not in r:
+                    failed.append(f"{ball} on the {bed} bed at {v0:g} m/s "
+                                  f"({'; '.join(r.get('failed', []))})")
+                    continue
+                info = beds.get(bed, {})
+                D, m = r["diameter"], r["mass"]
+                ue = uehara_depth(mu, m / (math.pi / 6 * D ** 3), rho_g, D, v0, r["g"])
+                dd = r["depth"] / ref["depth"] - 1
+                dt = r["t_stop"] / ref["t_stop"] - 1
+                if bed != "paper":
+                    change.setdefault(ball, {}).setdefault(bed, {})[v0] = dd
+                box = f"{100 * info['box_x']:g}" if info.get("box_x") else "–"
+                grains = f"{info['grains']:,.0f}".replace(",", " ") if info.get("grains") else "–"
+                rows.append(f"| {ball} | {v0:g} | {bed} | {grains} | {box} | "
+                            f"{1e3 * r['bed_height']:.1f} | {1e3 * r['depth']:.2f} | "
+                            f"{'' if bed == 'paper' else f'{dd:+.1%}'} | {r['depth'] / ue:.2f} | "
+                            f"{1e3 * r['clearance']:.1f} | {1e3 * r['t_stop']:.1f} | "
+                            f"{'' if bed == 'paper' else f'{dt:+.1%}'} |")
+    x = {}  # bed -> {v0: x}, like for like: both balls on that bed with the same profile
+    for (ball, bed, v0), big in done.items():
+        small = done.get(("D5", bed, v0))
+        if ball == "D10" and small is not None:
+            x.setdefault(bed, {})[v0] = (math.log(scaled_depth(big) / scaled_depth(small))
+                                         / math.log(big["diameter"] / small["diameter"]))
+    d10 = change.get("D10", {})
+    largest = max((abs(d) for c in d10.values() for d in c.values()), default=0.0)
+    summary["container"] = {"depth_change": {ball: {bed: {f"{v:g}": d for v, d in c.items()}
+                                                    for bed, c in cs.items()}
+                                             for ball, cs in change.items()},
+                            "x": {bed: {f"{v:g}": xv for v, xv in c.items()} for bed, c in x.items()}}
     lines += ["The container test (`scripts/container_experiment.py`, "
-              f"{os.path.relpath(data_dir, ROOT)}): the D10 ball at the same speeds on the "
-              "paper's bed and on beds that differ from it in the container alone, each "
-              "prepared as the paper's is, every impact with `dem_run --profile fast` (one draw "
-              "each; one impact's chaotic spread in depth is ~0.4 %, docs/benchmarks.md). "
-              "Δ: against the paper's bed at the same speed.\n",
-              "| v0 (m/s) | bed | grains | box (cm) | bed height (mm) | depth (mm) | Δ depth "
+              f"{os.path.relpath(data_dir, ROOT)}): the same impacts on the paper's bed and on "
+              "beds that differ from it in the container alone, each prepared as the paper's is, "
+              "every impact with `dem_run --profile fast` (one draw each; one impact's chaotic "
+              "spread in depth is ~0.4 %, docs/benchmarks.md). Δ: against the same ball at the "
+              "same speed on the paper's bed.\n",
+              "| ball | v0 (m/s) | bed | grains | box (cm) | bed height (mm) | depth (mm) | Δ depth "
               "| d / Uehara | above the floor (mm) | t_stop (ms) | Δ t_stop |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
-    text = []
-    for bed, c in change.items():
-        what = beds.get(bed, {}).get("what", bed)
-        text.append(f"{bed} ({what}): Δ depth {', '.join(f'{x:+.1%}' for x in c)}")
-    lines += ["", "; ".join(text) + ". A change δ of D10's depths moves x by ln(1 + δ) / ln 2 "
-              f"(x = 2/3 from 1.1 would take D10's depths {1 - 2 ** (2 / 3 - 1.1):.0%} shallower); "
-              f"a container effect counts here beyond {CONTAINER_EFFECT:.0%}."]
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
+    text = [f"{ball} on the {bed} bed ({beds.get(bed, {}).get('what', bed)}): Δ depth "
+            + ", ".join(f"{d:+.1%} at {v:g} m/s" for v, d in sorted(c.items()))
+            for ball, cs in change.items() for bed, c in cs.items()]
+    lines += ["", "; ".join(text) + "."]
+    if x:
+        lines.append("The size exponent on each bed, both balls with the same profile: "
+                     + "; ".join(f"{bed} bed x = " + ", ".join(
+                         f"{xv:.2f} at {v:g} m/s" for v, xv in sorted(c.items()))
+                                 for bed, c in sorted(x.items(), key=lambda k: k[0] != "paper"))
+                     + " (Uehara: 2/3).")
     if failed:
         lines.append("Not compared (the run did not finish): " + "; ".join(failed) + ".")
     lines.append("")
-    return {"largest": largest, "change": {bed: dict(zip(speeds[bed], c)) for bed, c in change.items()},
-            "text": "; ".join(
-        f"the {bed} bed moves D10's depths by at most {max(abs(x) for x in c):.1%}"
-        for bed, c in change.items())}
+    return {"largest": largest, "change": change, "x": x,
+            "text": "; ".join(f"the {bed} bed moves D10's depths by up to "
+                              f"{max(abs(d) for d in c.values()):.1%}" for bed, c in d10.items())}
 
 
 def log_slope(H, d):
@@ -822,7 +844,7 @@ def size_exponents(d10, d5):
         b = big.get(round(small["v0"], 6))
         if b is None or small["at_floor"] or not (b["diameter"] > small["diameter"]):
             continue
-        scaled = [i["depth"] / drop_height(i) ** (1 / 3) for i in (b, small)]
+        scaled = [scaled_depth(i) for i in (b, small)]
         out.append({"v0": small["v0"],
                     "x": math.log(scaled[0] / scaled[1]) / math.log(b["diameter"] / small["diameter"])})
     return out

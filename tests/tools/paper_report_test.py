@@ -105,42 +105,57 @@ with tempfile.TemporaryDirectory() as tmp:
           and "-25.0%" in row[0], f"hold-out row {row}")
     check(any("broken (a ball at the floor: overlap guard)" in r for r in lines), f"failed: {lines}")
 
-# container_table: the same speed on the paper's bed and on another, Δ depth against the paper's
-# bed, d / Uehara with the ball's own density, and the largest change returned.
+# container_table: the same speed on the paper's bed and on another, Δ depth against the same
+# ball on the paper's bed, d / Uehara with the ball's own density, the largest change of D10, and
+# the size exponent on each bed where both balls ran.
 with tempfile.TemporaryDirectory() as tmp:
-    D, rho = 0.04, 1520.0
-    m = rho * math.pi / 6 * D ** 3
+    rho = 1520.0
 
-    def impact(bed, v0, depth, height):
-        with open(os.path.join(tmp, f"{bed}-v{v0:g}.json"), "w") as fh:
-            json.dump({"bed": bed, "v0": v0, "depth": depth, "t_stop": 0.05, "diameter": D,
-                       "mass": m, "g": 9.81, "bed_height": height, "clearance": height - depth}, fh)
+    def impact(ball, bed, v0, depth, height, D):
+        with open(os.path.join(tmp, f"{ball}-{bed}-v{v0:g}.json"), "w") as fh:
+            json.dump({"ball": ball, "bed": bed, "v0": v0, "depth": depth, "t_stop": 0.05,
+                       "diameter": D, "mass": rho * math.pi / 6 * D ** 3, "g": 9.81,
+                       "bed_height": height, "clearance": height - depth}, fh)
 
-    impact("paper", 2.0, 0.034, 0.084)
-    impact("deep", 2.0, 0.0357, 0.168)
+    impact("D10", "paper", 2.0, 0.034, 0.084, 0.04)
+    impact("D10", "deep", 2.0, 0.0357, 0.168, 0.04)
+    impact("D5", "paper", 2.0, 0.015, 0.084, 0.02)
+    impact("D5", "deep", 2.0, 0.0153, 0.168, 0.02)
     with open(os.path.join(tmp, "deep-bed.json"), "w") as fh:
         json.dump({"bed": "deep", "grains": 248000, "box_x": 0.3, "what": "twice as deep"}, fh)
     summary, lines = {}, []
     c = pr.container_table(tmp, rho, 0.45, summary, lines)
-    check(abs(c["largest"] - 0.05) < 1e-12, f"container: largest change {c}")
-    ue = pr.uehara_depth(0.45, rho, rho, D, 2.0, 9.81)
-    row = [r for r in lines if r.startswith("| 2 | deep |")]
+    check(abs(c["largest"] - 0.05) < 1e-12 and abs(c["change"]["D5"]["deep"][2.0] - 0.02) < 1e-12,
+          f"container: changes {c}")
+    ue = pr.uehara_depth(0.45, rho, rho, 0.04, 2.0, 9.81)
+    row = [r for r in lines if r.startswith("| D10 | 2 | deep |")]
     check(len(row) == 1 and "| 248 000 | 30 |" in row[0] and "+5.0%" in row[0]
           and f"| {0.0357 / ue:.2f} |" in row[0], f"container row {row}")
+
+    def x_of(d10, d5):
+        s10 = d10 / (4 / (2 * 9.81) + d10) ** (1 / 3)
+        s5 = d5 / (4 / (2 * 9.81) + d5) ** (1 / 3)
+        return math.log(s10 / s5) / math.log(2)
+
+    check(abs(c["x"]["deep"][2.0] - x_of(0.0357, 0.0153)) < 1e-12
+          and abs(c["x"]["paper"][2.0] - x_of(0.034, 0.015)) < 1e-12, f"container x {c['x']}")
     check(pr.container_table(os.path.join(tmp, "none"), rho, 0.45, {}, []) is None,
           "container: no runs")
 
-# container_verdict: a container counts as the explanation only when D10's depths as on its bed
-# bring x within 0.1 of 2/3; a deeper bed that makes D10 deeper moves x away from it.
+# container_verdict: a container counts as the explanation only when x on its bed (measured with
+# both balls, else D10's depths as on it) comes within 0.1 of 2/3.
 size2 = [{"v0": 2.0, "x": 1.1}]
 for delta, expect in ((0.05, "physics: not the container, which"), (-0.26, "setup: the container"),
                       (0.01, "physics: not the container (")):
     summary, lines = {}, []
-    kind = pr.container_verdict({"largest": abs(delta), "change": {"deep": {2.0: delta}},
-                                 "text": "t"}, size2, [], summary, lines)
+    kind = pr.container_verdict({"largest": abs(delta), "change": {"D10": {"deep": {2.0: delta}}},
+                                 "x": {}, "text": "t"}, size2, [], summary, lines)
     moved = summary["size_exponent_container"]["deep"]["2"]
     check(kind.startswith(expect) and abs(moved - (1.1 + math.log(1 + delta) / math.log(2))) < 1e-12,
           f"container verdict for {delta:+}: {kind}, x = {moved}")
+kind = pr.container_verdict({"largest": 0.2, "change": {"D10": {"deep": {2.0: 0.2}}},
+                             "x": {"deep": {2.0: 0.7}}, "text": "t"}, size2, [], {}, [])
+check(kind.startswith("setup"), f"measured x near 2/3 on the deep bed: {kind}")
 check(pr.container_verdict(None, size2, [], {}, []).startswith("open"), "no container test: open")
 
 finish("paper_report_test")
