@@ -13,7 +13,8 @@ same beds gives the size exponent like for like.
 `run` prepares each bed it needs (dem_run --prepare-only, all cores, in WORK/BED-bed/) unless
 present, then runs every impact (one thread each, one per core, resumable from checkpoints, in
 WORK/BALL/BED/) and keeps one JSON summary per ball, bed and speed in data/reference/container/
-(depth, t_stop, the bed's height, the ball's clearance above the floor, CPU seconds), beside one
+(depth from first contact and below the bed's mean surface, t_stop, the bed's height, the ball's
+clearance above the floor, CPU seconds), beside one
 per bed (grains, height, packing fraction). `report` writes the table the paper report carries
 (paper_report.container_table). Uses Debian's python3-h5py.
 """
@@ -23,6 +24,7 @@ import os
 import sys
 
 import h5py
+import numpy as np
 
 from dem_work_precision import fail, run_queue, run_timed
 from paper_report import ROOT, attr, container_table, grain_material
@@ -33,7 +35,7 @@ BALLS = {"D10": "paper-D10", "D5": "paper-D5"}  # ball: its scene (the same bed,
 BEDS = {
     "paper": ([], "the paper's bed: 124 000 grains, 30 cm box"),
     "deep": (["bed.grains=248000"], "twice the grains in the same box: twice as deep"),
-    "narrow": (["container.size=[0.2, 0.2]", "bed.grains=55111"],
+    "narrow": (["container.size=[0.2,0.2]", "bed.grains=55111"],
                "a 20 cm box with the grains that keep the paper's depth (124 000 x (2/3)^2)"),
 }
 
@@ -80,6 +82,22 @@ def prepare(args, bed):
     write_json(os.path.join(DATA, f"{bed}-bed.json"), stats)
 
 
+def surface_offset(bed_h5, diameter):
+    """How far above the bed's mean surface (its `height`) the ball's lowest point is at first
+    contact, where dem_run places it (dem/impact_setup.cpp, contact_height: on the highest grain
+    under it at the box's centre). A rough or heaped surface under the ball starts it higher, and
+    the depth, measured from first contact, then includes that loose top."""
+    with h5py.File(bed_h5, "r") as f:
+        x, r = f["grains/position"][:], f["grains/radius"][:]
+        height, cx, cy = attr(f, "height"), 0.5 * attr(f, "box_x"), 0.5 * attr(f, "box_y")
+    R = 0.5 * diameter
+    reach2 = (R + r) ** 2
+    h2 = (x[:, 0] - cx) ** 2 + (x[:, 1] - cy) ** 2
+    under = h2 < reach2
+    centre = (x[under, 2] + np.sqrt(reach2[under] - h2[under])).max() if under.any() else R
+    return float(centre - R - height)
+
+
 def summary_path(ball, bed, v0):
     return os.path.join(DATA, f"{ball}-{bed}-v{v0:g}.json")
 
@@ -103,9 +121,11 @@ def run_one(args, ball, bed, v0, log):
         s = {k: attr(f, k) for k in ("v0", "depth", "t_stop", "t_halt", "ended", "diameter",
                                      "mass", "g", "bed_height", "packing_fraction", "steps", "profile",
                                      "softening", "code_version")}
-    s.update(ball=ball, bed=bed, clearance=s["bed_height"] - s["depth"], cpu_seconds=cpu,
+    offset = surface_offset(bed_path(args, bed), s["diameter"])
+    s.update(ball=ball, bed=bed, clearance=s["bed_height"] - s["depth"] + offset,
+             surface_offset=offset, depth_below_surface=s["depth"] - offset, cpu_seconds=cpu,
              command=" ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c
-                              for c in cmd[:-6]))
+                              for c in cmd[:-5]))
     write_json(summary_path(ball, bed, v0), s)
     log(f"{ball} on the {bed} bed, {v0:g} m/s: depth {1e3 * s['depth']:.2f} mm, clearance "
         f"{1e3 * s['clearance']:.1f} mm, {cpu / 60:.1f} CPU min")

@@ -680,7 +680,9 @@ def container_table(data_dir, rho_g, mu, summary, lines):
     alone. Returns, for each ball and other bed, each speed's depth change against the paper's bed
     (`change`, the largest |Δ| of the D10 ball as `largest`, a sentence as `text`) and the size
     exponent x of d / H^(1/3) ∝ D^x on each bed where both balls ran (`x`), or None without the
-    D10 ball's impacts on the paper's bed."""
+    D10 ball's impacts on the paper's bed. Depths are compared below each bed's mean surface
+    (`depth_below_surface`): the depth from first contact also holds the loose top the ball
+    first meets, which differs from bed to bed under the ball."""
     beds, runs = {}, {}
     for path in sorted(glob.glob(os.path.join(data_dir, "*.json"))):
         with open(path) as fh:
@@ -688,6 +690,9 @@ def container_table(data_dir, rho_g, mu, summary, lines):
         if path.endswith("-bed.json"):
             beds[j["bed"]] = j
         else:
+            if "depth" in j:  # the depth below the bed's mean surface, where it is known
+                j = dict(j, depth_from_contact=j["depth"],
+                         depth=j.get("depth_below_surface", j["depth"]))
             runs[(j.get("ball", "D10"), j["bed"], float(j["v0"]))] = j
     done = {k: r for k, r in runs.items() if "depth" in r}
     if not any(ball == "D10" and bed == "paper" for ball, bed, _ in done):
@@ -715,8 +720,11 @@ def container_table(data_dir, rho_g, mu, summary, lines):
                     change.setdefault(ball, {}).setdefault(bed, {})[v0] = dd
                 box = f"{100 * info['box_x']:g}" if info.get("box_x") else "–"
                 grains = f"{info['grains']:,.0f}".replace(",", " ") if info.get("grains") else "–"
+                offset = r.get("surface_offset")
                 rows.append(f"| {ball} | {v0:g} | {bed} | {grains} | {box} | "
-                            f"{1e3 * r['bed_height']:.1f} | {1e3 * r['depth']:.2f} | "
+                            f"{1e3 * r['bed_height']:.1f} | "
+                            f"{'–' if offset is None else f'{1e3 * offset:+.2f}'} | "
+                            f"{1e3 * r['depth_from_contact']:.2f} | {1e3 * r['depth']:.2f} | "
                             f"{'' if bed == 'paper' else f'{dd:+.1%}'} | {r['depth'] / ue:.2f} | "
                             f"{1e3 * r['clearance']:.1f} | {1e3 * r['t_stop']:.1f} | "
                             f"{'' if bed == 'paper' else f'{dt:+.1%}'} |")
@@ -737,10 +745,13 @@ def container_table(data_dir, rho_g, mu, summary, lines):
               "beds that differ from it in the container alone, each prepared as the paper's is, "
               "every impact with `dem_run --profile fast` (one draw each; one impact's chaotic "
               "spread in depth is ~0.4 %, docs/benchmarks.md). Δ: against the same ball at the "
-              "same speed on the paper's bed.\n",
-              "| ball | v0 (m/s) | bed | grains | box (cm) | bed height (mm) | depth (mm) | Δ depth "
+              "same speed on the paper's bed, of the depth below the bed's mean surface (the depth "
+              "from first contact less how far above that surface the ball first touched a grain: "
+              "the surface under the ball is not the same on every bed).\n",
+              "| ball | v0 (m/s) | bed | grains | box (cm) | bed height (mm) | first contact above "
+              "the surface (mm) | depth from contact (mm) | depth below the surface (mm) | Δ depth "
               "| d / Uehara | above the floor (mm) | t_stop (ms) | Δ t_stop |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows
     text = [f"{ball} on the {bed} bed ({beds.get(bed, {}).get('what', bed)}): Δ depth "
             + ", ".join(f"{d:+.1%} at {v:g} m/s" for v, d in sorted(c.items()))
             for ball, cs in change.items() for bed, c in cs.items()]
