@@ -26,7 +26,7 @@ import sys
 import h5py
 import numpy as np
 
-from dem_work_precision import fail, run_queue, run_timed
+from dem_work_precision import add_names, fail, run_queue, run_timed
 from paper_report import ROOT, attr, container_table, grain_material
 
 DATA = os.path.join(ROOT, "data", "reference", "container")
@@ -137,10 +137,8 @@ def main():
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="prepare the beds and run the impacts that have no summary")
     r.add_argument("--bed", required=True, help="the paper bed (results/paper/bed/bed.h5)")
-    r.add_argument("--beds", type=lambda s: s.split(","), default=list(BEDS),
-                   help=f"comma-separated, of {','.join(BEDS)} (default all)")
-    r.add_argument("--balls", type=lambda s: s.split(","), default=list(BALLS),
-                   help=f"comma-separated, of {','.join(BALLS)} (default all)")
+    add_names(r, "--beds", BEDS, "bed")
+    add_names(r, "--balls", BALLS, "ball")
     r.add_argument("--speeds", type=lambda s: [float(x) for x in s.split(",")],
                    default=[1.0, 2.0, 3.0], help="m/s, comma-separated (default 1,2,3)")
     r.add_argument("--parallel", type=int, default=os.cpu_count(), help="impacts at once")
@@ -150,19 +148,11 @@ def main():
     q.add_argument("--table", help="also write the Markdown here")
     args = p.parse_args()
     if args.command == "run":
-        for bed in args.beds:
-            if bed not in BEDS:
-                fail(f"container_experiment.py: --beds: unknown bed {bed!r}; expected one of "
-                         f"{', '.join(BEDS)}")
         if not os.path.exists(args.bed):
             fail(f"container_experiment.py: --bed {args.bed}: no such file (scripts/"
                      "reproduce-paper --parts bed prepares it)")
         for bed in args.beds:
             prepare(args, bed)
-        for ball in args.balls:
-            if ball not in BALLS:
-                fail(f"container_experiment.py: --balls: unknown ball {ball!r}; expected one of "
-                     f"{', '.join(BALLS)}")
         todo = [(ball, bed, v0) for ball in args.balls for bed in args.beds for v0 in args.speeds
                 if not os.path.exists(summary_path(ball, bed, v0))]
         run_queue(todo, args.parallel, lambda job, log: run_one(args, *job, log))

@@ -305,6 +305,20 @@ def figure(points, path):
     fig.savefig(path)
 
 
+def add_names(parser, flag, names, what):
+    """A comma-separated option of names, each one of `names` (argparse refuses any other with
+    exit status 2); default all of them."""
+    def parse(text):
+        given = text.split(",")
+        for g in given:
+            if g not in names:
+                raise argparse.ArgumentTypeError(f"unknown {what} {g!r}; expected one of "
+                                                 f"{', '.join(names)}")
+        return given
+    parser.add_argument(flag, type=parse, default=list(names),
+                        help=f"comma-separated, of {','.join(names)} (default all)")
+
+
 def fail(message):
     """Bad input: one line on stderr, exit status 2."""
     print(message, file=sys.stderr)
@@ -317,10 +331,8 @@ def main():
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run the draws that have no summary yet")
     r.add_argument("--bed", required=True, help="the paper bed (results/paper/bed/bed.h5)")
-    r.add_argument("--impacts", type=lambda s: s.split(","), default=list(IMPACTS),
-                   help=f"comma-separated, of {','.join(IMPACTS)}")
-    r.add_argument("--settings", type=lambda s: s.split(","), default=list(SETTINGS),
-                   help=f"comma-separated, of {','.join(SETTINGS)}")
+    add_names(r, "--impacts", IMPACTS, "impact")
+    add_names(r, "--settings", SETTINGS, "setting")
     r.add_argument("--runs", type=int, default=3, help="draws per setting (default 3)")
     r.add_argument("--parallel", type=int, default=os.cpu_count(), help="processes at once")
     r.add_argument("--work", default=os.path.join(ROOT, "results", "work-precision"),
@@ -335,14 +347,6 @@ def main():
     q.add_argument("--figure", help="write the figure here (.svg or .png)")
     args = p.parse_args()
     if args.command == "run":
-        for name in args.settings:
-            if name not in SETTINGS:
-                fail(f"dem_work_precision.py: unknown setting {name!r}; expected one of "
-                         f"{', '.join(SETTINGS)}")
-        for name in args.impacts:
-            if name not in IMPACTS:
-                fail(f"dem_work_precision.py: unknown impact {name!r}; expected one of "
-                         f"{', '.join(IMPACTS)}")
         run(args)
     elif args.command == "import":
         import_trace(args)
