@@ -274,6 +274,11 @@ def verdict(statement, ours, agrees, criterion, kind="physics"):
                      "—" if agrees else kind))
 
 
+def ball_density(i):
+    """The projectile's density from an impact's mass and diameter (a sphere), kg/m³."""
+    return i["mass"] / (math.pi / 6 * i["diameter"] ** 3)
+
+
 def drop_height(i):
     """The total drop height H = v0²/2g + d of one impact (Fig. 3's abscissa), m."""
     return i["v0"] ** 2 / (2 * i["g"]) + i["depth"]
@@ -517,7 +522,7 @@ def fig3_scaling(d10, d5, rho_g, mu, out, summary, lines, container_dir=None, ho
         if not group:
             continue
         D = group[0]["diameter"]
-        rho_p = group[0]["mass"] / (math.pi / 6 * D ** 3)
+        rho_p = ball_density(group[0])
         H = np.array([drop_height(i) for i in group])
         d = np.array([i["depth"] for i in group])
         line = ax.loglog(H, d * 1e3, mark, mfc="none", label=label)[0]
@@ -656,7 +661,7 @@ def size_exponents_between(d10, d5, holdout_dir):
         if "depth" not in h or v not in big or v not in small:
             continue
         b, s = big[v], small[v]
-        rho = [i["mass"] / i["diameter"] ** 3 for i in (s, h, b)]
+        rho = [ball_density(i) for i in (s, h, b)]
         if max(rho) / min(rho) - 1 > 1e-6 or not s["diameter"] < h["diameter"] < b["diameter"]:
             continue
         scaled = [scaled_depth(i) for i in (s, dict(h, g=b["g"]), b)]
@@ -712,8 +717,7 @@ def container_table(data_dir, rho_g, mu, summary, lines):
                                   f"({'; '.join(r.get('failed', []))})")
                     continue
                 info = beds.get(bed, {})
-                D, m = r["diameter"], r["mass"]
-                ue = uehara_depth(mu, m / (math.pi / 6 * D ** 3), rho_g, D, v0, r["g"])
+                ue = uehara_depth(mu, ball_density(r), rho_g, r["diameter"], v0, r["g"])
                 dd = r["depth"] / ref["depth"] - 1
                 dt = r["t_stop"] / ref["t_stop"] - 1
                 if bed != "paper":
@@ -927,7 +931,7 @@ def fig4_force(d10, fit10, out, summary, lines):
         depths[v0] = (poncelet_depth(ball["mass"], ball["g"], PAPER["h_early"], PAPER["h_late"], z_s,
                                      k, v0),
                       poncelet_depth(ball["mass"], ball["g"], h1, h2, z_s, k, v0),
-                      uehara_depth(mu_rho[1], ball["mass"] / (math.pi / 6 * ball["diameter"] ** 3),
+                      uehara_depth(mu_rho[1], ball_density(ball),
                                    mu_rho[0], ball["diameter"], v0, ball["g"]))
     summary["paper_coefficients_check"] = {
         str(v0): {"depth_with_paper_h": d[0], "depth_with_our_fit": d[1], "uehara_at_H_v0": d[2]}
@@ -1261,7 +1265,7 @@ def holdout_transfer_table(out_dir, holdout_dir, summary, lines):
         if "depth" not in h:
             failed.append(f"{name} ({h.get('what', '')}: {h.get('failed', 'no result')})")
             continue
-        rho = h["mass"] / (np.pi / 6 * h["diameter"] ** 3)
+        rho = ball_density(h)
         for label, key in sources:
             path = os.path.join(out_dir, "fit", f"holdout-{name}-{key}.csv")
             if not os.path.exists(path):
