@@ -24,7 +24,6 @@ import os
 import sys
 
 import h5py
-import numpy as np
 
 from dem_work_precision import add_names, fail, run_queue, run_timed
 from paper_report import ROOT, attr, container_table, grain_material
@@ -82,22 +81,6 @@ def prepare(args, bed):
     write_json(os.path.join(DATA, f"{bed}-bed.json"), stats)
 
 
-def surface_offset(bed_h5, diameter):
-    """How far above the bed's mean surface (its `height`) the ball's lowest point is at first
-    contact, where dem_run places it (dem/impact_setup.cpp, contact_height: on the highest grain
-    under it at the box's centre). A rough or heaped surface under the ball starts it higher, and
-    the depth, measured from first contact, then includes that loose top."""
-    with h5py.File(bed_h5, "r") as f:
-        x, r = f["grains/position"][:], f["grains/radius"][:]
-        height, cx, cy = attr(f, "height"), 0.5 * attr(f, "box_x"), 0.5 * attr(f, "box_y")
-    R = 0.5 * diameter
-    reach2 = (R + r) ** 2
-    h2 = (x[:, 0] - cx) ** 2 + (x[:, 1] - cy) ** 2
-    under = h2 < reach2
-    centre = (x[under, 2] + np.sqrt(reach2[under] - h2[under])).max() if under.any() else R
-    return float(centre - R - height)
-
-
 def summary_path(ball, bed, v0):
     return os.path.join(DATA, f"{ball}-{bed}-v{v0:g}.json")
 
@@ -120,8 +103,10 @@ def run_one(args, ball, bed, v0, log):
     with h5py.File(os.path.join(out, f"impact-v{v0:g}.h5"), "r") as f:
         s = {k: attr(f, k) for k in ("v0", "depth", "t_stop", "t_halt", "ended", "diameter",
                                      "mass", "g", "bed_height", "packing_fraction", "steps", "profile",
-                                     "softening", "code_version")}
-    offset = surface_offset(bed_path(args, bed), s["diameter"])
+                                     "softening", "code_version", "contact_above_surface")}
+    # The ball starts on the highest grain under it, which on a heaped surface stands well above
+    # the bed's mean surface: depths are compared below that surface.
+    offset = s.pop("contact_above_surface")
     s.update(ball=ball, bed=bed, clearance=s["bed_height"] - s["depth"] + offset,
              surface_offset=offset, depth_below_surface=s["depth"] - offset, cpu_seconds=cpu,
              command=" ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c

@@ -207,6 +207,7 @@ ImpactResult run_impact(const Scene& scene, const std::vector<dem::ParticleSpec>
     r.particles = engine->size();
     loop.t_start = engine->time();
   }
+  r.contact_height = loop.z0 - 0.5 * r.diameter;
   dem::Engine& e = *engine;
   const std::uint32_t proj = loop.proj;
   const double slab =

@@ -26,6 +26,9 @@ struct ImpactResult {
   std::vector<double> t, z, v, F, F_avg;  // s, m, m/s, N (z, v down; F resists the motion)
   std::vector<double> contacts;           // projectile contacts per sample
   double depth = 0.0, t_stop = 0.0;
+  // The ball's lowest point at first contact, m above the floor, where the ball was placed on the
+  // highest grain under it (dem::contact_height); −1: not known.
+  double contact_height = -1.0;
   // The halt: the first sample below the rest threshold while touching grains, and z there (−1:
   // never). At rest it is t_stop or earlier (the speed may rise above the threshold again); at
   // t_max it says when the ball stopped penetrating (on the paper bed a relaxing bed can lift a

@@ -64,6 +64,8 @@ void write_impact(const std::string& path, const ImpactResult& r, const Scene& s
     h5::write_attribute(file, "code_version", gi::version);
     h5::write_attribute(file, "bed", info.bed);
     h5::write_attribute(file, "bed_height", info.bed_height);
+    if (r.contact_height >= 0.0 && info.bed_height > 0.0)
+      h5::write_attribute(file, "contact_above_surface", r.contact_height - info.bed_height);
     h5::write_attribute(file, "packing_fraction", info.packing_fraction);
     h5::write_attribute(file, "force_window", scene.output.force_window);
     auto trace = h5::create_group(file, "trace");

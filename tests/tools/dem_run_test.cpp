@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "dem/impact_setup.hpp"
 #include "dem/time_step.hpp"
 #include "src/dem_run/bed.hpp"
 #include "src/dem_run/impact.hpp"
@@ -223,6 +224,16 @@ TEST_F(DemRun, TheFastProfileIsRecordedWithEachImpactsSoftening) {
     EXPECT_DOUBLE_EQ(io::hdf5::read_double_attribute(file, "softening"),
                      scene.impact_softening(v0));
   }
+  // The ball starts on the highest grain under it: its lowest point there, against the bed's mean
+  // surface, is what the impact file records.
+  const dem_run::Bed bed = dem_run::read_bed((dir_ / "fast" / "bed.h5").string());
+  const double radius = 0.5 * scene.projectile.diameter;
+  const double start = dem::contact_height(bed.grains, 0.5 * scene.box_x, 0.5 * scene.box_y,
+                                           radius) - radius;
+  auto first = io::hdf5::open_read((dir_ / "fast" / "impact-v1.h5").string());
+  ASSERT_TRUE(first);
+  EXPECT_DOUBLE_EQ(io::hdf5::read_double_attribute(first, "contact_above_surface"),
+                   start - io::hdf5::read_double_attribute(first, "bed_height"));
   // Without a profile: "none", and the scene's softening (1).
   const auto none = run_tool(quoted(tool) + " small --set bed.grains=300 -j 1 -q --speeds 1 " +
                              "--set run.t_max=1e-4 --bed " + quoted(dir_ / "fast" / "bed.h5") +
